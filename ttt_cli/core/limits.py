@@ -93,9 +93,11 @@ def evaluate_limit(t_s, values_si, spec: LimitSpec, channel: Channel) -> LimitRe
 
 
 def evaluate_limits(timeseries_si, channels: dict[str, Channel], specs: list[LimitSpec]) -> list[LimitResult]:
-    """All limits on an SI time series (a DataFrame with ``time_s`` and ``<base>_<si unit>`` columns)."""
-    t = timeseries_si["time_s"].to_numpy()
-    return [evaluate_limit(t, timeseries_si[channels[s.channel].name("si")].to_numpy(), s, channels[s.channel])
+    """All limits on an SI time series (a DataFrame or a dict of arrays with ``time_s`` and
+    ``<base>_<si unit>`` columns)."""
+    t = np.asarray(timeseries_si["time_s"], dtype=float)
+    return [evaluate_limit(t, np.asarray(timeseries_si[channels[s.channel].name("si")], dtype=float), s,
+                           channels[s.channel])
             for s in specs]
 
 

@@ -1,27 +1,43 @@
 """Typed simulation results: the SI time series, its channel declarations and run metadata."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from functools import cached_property
+from typing import Any, Mapping
 
-import pandas as pd
+import numpy as np
 
 from .channels import Channel
 
 
-@dataclass
 class Result:
     """What :func:`ttt_cli.simulate` returns.
 
     ``timeseries`` is SI (columns ``<channel>_<SI unit>``, first column ``time_s``);
-    :meth:`timeseries_in` gives the same data in US customary or SI names and units.
-    ``metadata`` holds the ttt version, the input hash, solver statistics and wall time.
+    :meth:`timeseries_in` gives the same data in US customary or SI names and units, and
+    :meth:`series` one channel as an array in either. ``metadata`` holds the ttt version, the input
+    hash, solver statistics and wall time; ``limits`` a LimitResult per limit (see evaluate_limits()).
+
+    The columns are kept as numpy arrays and the DataFrame is built on first use, so a sweep worker
+    that only reduces runs to metrics never imports pandas (0.2 s of every worker's start-up).
     """
 
-    timeseries: pd.DataFrame
-    channels: tuple[Channel, ...]
-    metadata: dict[str, Any] = field(default_factory=dict)
-    limits: list = field(default_factory=list)     # LimitResult per limit, see evaluate_limits()
+    def __init__(self, timeseries: Mapping[str, Any], channels: tuple[Channel, ...],
+                 metadata: dict[str, Any] | None = None, limits: list | None = None):
+        self.columns: dict[str, np.ndarray] = {str(k): np.asarray(timeseries[k], dtype=float) for k in timeseries}
+        self.channels = tuple(channels)
+        self.metadata = {} if metadata is None else metadata
+        self.limits = [] if limits is None else limits
+
+    def __repr__(self) -> str:
+        t = self.columns.get("time_s", np.empty(0))
+        span = f"{t[0]:g}-{t[-1]:g} s" if t.size else "empty"
+        return f"<Result {len(self.channels)} channels, {t.size} samples ({span}), passed={self.passed}>"
+
+    @cached_property
+    def timeseries(self):
+        """The SI time series as a pandas DataFrame."""
+        import pandas as pd
+        return pd.DataFrame(self.columns, copy=False)
 
     @property
     def passed(self) -> bool:
@@ -31,10 +47,12 @@ class Result:
     def evaluate_limits(self, specs) -> list:
         """Evaluate :class:`~ttt_cli.core.limits.LimitSpec` s on this run (also any you make up)."""
         from .limits import evaluate_limits
-        return evaluate_limits(self.timeseries, {c.base: c for c in self.channels}, list(specs))
+        return evaluate_limits(self.columns, {c.base: c for c in self.channels}, list(specs))
 
-    def limits_table(self) -> pd.DataFrame:
-        """One row per limit: extreme and when, first violation, time outside, worst margin, pass/fail."""
+    def limits_table(self):
+        """One row per limit (DataFrame): extreme and when, first violation, time outside, worst margin,
+        pass/fail."""
+        import pandas as pd
         return pd.DataFrame([r.as_dict() for r in self.limits])
 
     def channel(self, base: str) -> Channel:
@@ -43,11 +61,22 @@ class Result:
                 return c
         raise KeyError(base)
 
-    def timeseries_in(self, system: str = "us") -> pd.DataFrame:
-        """The time series with channel names and units of ``system`` (``"us"`` or ``"si"``)."""
+    def timeseries_in(self, system: str = "us"):
+        """The time series (DataFrame) with channel names and units of ``system`` (``"us"`` or ``"si"``)."""
+        import pandas as pd
         if system not in ("us", "si"):
             raise ValueError(f"units must be 'us' or 'si', not {system!r}")
-        data = {"time_s": self.timeseries["time_s"].to_numpy()}
+        data = {"time_s": self.columns["time_s"]}
         for c in self.channels:
-            data[c.name(system)] = c.from_si(self.timeseries[c.name("si")].to_numpy(), system)
+            data[c.name(system)] = c.from_si(self.columns[c.name("si")], system)
         return pd.DataFrame(data)
+
+    def series(self, name: str) -> np.ndarray:
+        """One channel by its output name, SI (``lca_supply_temp_K``) or US (``lca_supply_temp_degF``),
+        in the unit the name carries; ``time_s`` is the time."""
+        if name in self.columns:
+            return self.columns[name]
+        for c in self.channels:
+            if c.name("us") == name:
+                return c.from_si(self.columns[c.name("si")], "us")
+        raise KeyError(f"no channel named {name!r}")

@@ -14,7 +14,6 @@ the output sampling on the whole time grid are single vectorised calls.
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from .channels import CORE_CHANNELS, TMS_CHANNELS, Channel, hx_channels
 from .mission import Mission
@@ -280,7 +279,7 @@ class AircraftModel:
         data = {"time_s": t_grid}
         for c in self.channels:
             data[c.name("si")] = np.broadcast_to(np.asarray(bus[c.base], float), t_grid.shape).copy()
-        ts = pd.DataFrame(data)
+        ts = data
         meta = {"solver": stats.as_dict(), "settle_solver": settle_stats,
                 "states": [st.name for st in self.state_specs],
                 "energy_ledger": self._ledger(t_grid, Y, dY, bus),
@@ -317,15 +316,15 @@ class AircraftModel:
         return {"thermal_stored_from_rates_MJ": from_rates / 1e6, "thermal_stored_from_states_MJ": from_states / 1e6,
                 "thermal_storage_mismatch": (from_states - from_rates) / scale}
 
-    def _warnings(self, ts: pd.DataFrame, bus) -> list[str]:
+    def _warnings(self, ts: dict[str, np.ndarray], bus) -> list[str]:
         out = []
         low = ts["fuel_mass_kg"] < 0
         if low.any():
-            out.append(f"fuel exhausted at t = {ts['time_s'][low.idxmax()]:.0f} s: the mission needs more fuel")
+            out.append(f"fuel exhausted at t = {ts['time_s'][np.argmax(low)]:.0f} s: the mission needs more fuel")
         short = ts["thrust_demand_N"] > ts["thrust_max_N"] * 1.001
         if short.any():
             out.append(f"demanded thrust exceeds the maximum available for {int(short.sum())} output samples "
-                       f"(first at t = {ts['time_s'][short.idxmax()]:.0f} s): the schedule is not flyable there")
+                       f"(first at t = {ts['time_s'][np.argmax(short)]:.0f} s): the schedule is not flyable there")
         if np.any(bus["fuel_pump_shortfall"]):
             out.append("engine fuel pumps deliver less than the engines burn at some times: pump map too small")
         out += self._fluid_range_warnings(ts)

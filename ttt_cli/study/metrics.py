@@ -9,22 +9,11 @@ from .spec import Metric
 def compute_metrics(result, metrics: tuple[Metric, ...]) -> dict[str, float]:
     """{metric name: value} — channel statistics in the unit the channel name carries."""
     out: dict[str, float] = {}
-    frames = {}
-
-    def series(name):
-        system = "si"
-        for c in result.channels:
-            if c.name("us") == name and c.name("si") != name:
-                system = "us"
-        if system not in frames:
-            frames[system] = result.timeseries_in(system)
-        return frames[system][name].to_numpy()
-
     for m in metrics:
         if m.kind == "passed":
             out[m.name] = 1.0 if result.passed else 0.0
         elif m.kind in ("max", "min", "final", "mean"):
-            v = series(m.target)
+            v = result.series(m.target)
             out[m.name] = float({"max": np.max, "min": np.min, "mean": np.mean, "final": lambda a: a[-1]}[m.kind](v))
         else:
             lims = [r for r in result.limits if r.channel == m.target]
