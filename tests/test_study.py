@@ -203,8 +203,8 @@ def test_dask_backend_matches_loky(tmp_path, short_workbook):
         run_study(study, tmp_path / "dask", backend="dask", scheduler=cluster.scheduler_address)
     write_study_outputs(study, tmp_path / "loky")
     write_study_outputs(study, tmp_path / "dask")
-    a = pd.read_csv(tmp_path / "loky" / "cases.csv").drop(columns=["wall_s"])
-    b = pd.read_csv(tmp_path / "dask" / "cases.csv").drop(columns=["wall_s"])
+    a = pd.read_csv(tmp_path / "loky" / "cases.csv").drop(columns=["wall_s", "peak_rss_mb"])
+    b = pd.read_csv(tmp_path / "dask" / "cases.csv").drop(columns=["wall_s", "peak_rss_mb"])
     pd.testing.assert_frame_equal(a, b)
 
 

@@ -10,7 +10,9 @@ instead: the same equations in the same order, built from the per-column pieces 
 kernels in :mod:`~ttt_cli.core.fastmath` use, so the derivatives agree to rounding (in practice
 exactly). Everything else — plugin models, array times, the output sampling that needs every
 signal on the bus — stays on the generic path. Quantities of time alone (flight condition, heat
-loads, engine limits) come from the subsystems' per-time caches.
+loads, engine limits) are computed once per distinct solver time by :func:`time_vector`, the
+scalar arithmetic of ``Mission.condition``, ``HeatLoads`` and ``engine_limits`` in one kernel call
+(in Python they were a third of a mission's wall time).
 
 Same rules as the other kernels: no ``fastmath``, NaN propagates (the sparsity probe), division
 by zero gives inf/NaN.
@@ -19,15 +21,21 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import atmosphere as _atm
 from . import fastmath as _fm
-from .atmosphere import dynamic_pressure_Pa
-from .constants import G0_M_S2
-from .engine import max_spool_speed
+from .constants import EARTH_RADIUS_M, G0_M_S2
 from .fastmath import (_cycle_col, _hx_col, _ipp_col, _jit, _map_pump_col, _max_c, _min_c, _ssff_col, f_cp,
                        f_enthalpy, f_temp_from_enthalpy, pi_scalar)
-from .vehicle import flight_path_angle_rad
 
 _G0 = G0_M_S2
+_RE = EARTH_RADIUS_M
+_R76 = _atm.R_AIR_1976_J_KG_K
+_GR76 = _atm._GAMMA_R
+# atmosphere layer table, one row per quantity (the last column of the upper bounds is +inf)
+_ATM = np.array([_atm._A_H_BASE, _atm._A_T_BASE, _atm._A_LAPSE, _atm._A_P_BASE, _atm._A_EXP, _atm._A_COEF,
+                 np.append(_atm._A_H_UPPER, np.inf)])
+# engine-limit constants of a TurbofanDesign
+(_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX, _E_MAXNC, _E_MAXN) = range(6)
 
 # time vector (one per distinct solver time)
 (_T_T0, _T_P0, _T_M, _T_Q, _T_SING, _T_COSG, _T_ACC, _T_QPAO, _T_QFUEL, _T_QAIR, _T_NIDLE, _T_NMAX, _T_FIDLE,
@@ -167,6 +175,90 @@ def aircraft_rhs(Y, tv, sp, off, hxn, hxg, packs, d, pm,
     return dY
 
 
+@_jit
+def _std_atmosphere(z, atm):
+    """``atmosphere._scalar_std``: (T_std K, p Pa) at geometric altitude z (m), same operations."""
+    if z < _atm.ALTITUDE_MIN_M:
+        z = _atm.ALTITUDE_MIN_M
+    elif z > _atm.ALTITUDE_MAX_M:
+        z = _atm.ALTITUDE_MAX_M
+    h = _RE * z / (_RE + z)
+    i = 0
+    while h >= atm[6, i]:          # bisect_right on the layer tops
+        i += 1
+    dh = h - atm[0, i]
+    t_b = atm[1, i]
+    temp = t_b + atm[2, i] * dh
+    e = atm[4, i]
+    arg = atm[5, i] * dh if e == 0.0 else e * np.log(temp / t_b)
+    return temp, atm[3, i] * np.exp(arg)
+
+
+@_jit
+def _pchip(x, c, t):
+    """``mission.PiecewiseCubic`` at a scalar time: (value, slope; slope 0 outside the span)."""
+    n = x.shape[0]
+    tc = min(max(t, x[0]), x[n - 1])
+    i = 0
+    while i < n and x[i] <= tc:    # searchsorted(side="right")
+        i += 1
+    i = min(max(i - 1, 0), c.shape[1] - 1)
+    d = tc - x[i]
+    value = ((c[0, i] * d + c[1, i]) * d + c[2, i]) * d + c[3, i]
+    slope = (3.0 * c[0, i] * d + 2.0 * c[1, i]) * d + c[2, i]
+    return value, (slope if (t >= x[0] and t <= x[n - 1]) else 0.0)
+
+
+@_jit
+def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, d, w2c, tv):
+    """Everything that depends on mission time alone, into ``tv`` (layout ``_T_*``): flight condition
+    (``Mission.condition``), dynamic pressure and flight-path angle, heat loads per sink (``lsink``
+    0 PAO, 1 fuel, 2 air; tables concatenated in ``lx``, ``ly`` with offsets ``loff``) and the engine
+    limits at idle and maximum speed (``engine_limits`` without bleed or offtake)."""
+    h, dh = _pchip(mx, alt_c, t)
+    m, dm = _pchip(mx, mach_c, t)
+    temp, p = _std_atmosphere(h, atm)
+    temp += temp_offset
+    rho = p / (_R76 * temp)
+    a = np.sqrt(_GR76 * temp)
+    a_up = np.sqrt(_GR76 * (_std_atmosphere(h + 1.0, atm)[0] + temp_offset))
+    a_dn = np.sqrt(_GR76 * (_std_atmosphere(h - 1.0, atm)[0] + temp_offset))
+    dadh = 0.5 * (a_up - a_dn)
+    v = m * a
+    dv = dm * a + m * dadh * dh
+    gamma = np.arcsin(min(max(dh / max(v, 1.0), -0.866), 0.866))
+    tv[_T_T0] = temp
+    tv[_T_P0] = p
+    tv[_T_M] = m
+    tv[_T_Q] = 0.5 * rho * v * v
+    tv[_T_SING] = np.sin(gamma)
+    tv[_T_COSG] = np.cos(gamma)
+    tv[_T_ACC] = dv
+    q3 = np.zeros(3)
+    for k in range(loff.shape[0] - 1):
+        q3[lsink[k]] = q3[lsink[k]] + np.interp(t, lx[loff[k]:loff[k + 1]], ly[loff[k]:loff[k + 1]])
+    tv[_T_QPAO] = q3[0]
+    tv[_T_QFUEL] = q3[1]
+    tv[_T_QAIR] = q3[2]
+    # engine limits: idle scheduled on Mach; max = min(physical, corrected-fan, Tt4) speed, >= idle
+    frac = min(max(m / e[_E_FIMACH], 0.0), 1.0)
+    n_idle = e[_E_IDLE] - (e[_E_IDLE] - e[_E_FIDLE]) * frac
+    g = d[_fm._D_G]
+    tt2 = temp * (1.0 + 0.5 * (g - 1.0) * m * m)
+    nc_tt4 = (e[_E_TT4MAX] / (tt2 * d[_fm._D_TT4R])) ** (1.0 / d[_fm._D_B])
+    n_max = min(e[_E_MAXN], min(e[_E_MAXNC], nc_tt4) * np.sqrt(tt2 / d[_fm._D_TSL]))
+    n_max = max(n_max, n_idle)
+    out = np.empty((_fm.N_ENGINE_OUT, 2))
+    _cycle_col(n_idle, temp, p, m, w2c, 0.0, 0.0, d, out, 0)
+    _cycle_col(n_max, temp, p, m, w2c, 0.0, 0.0, d, out, 1)
+    tv[_T_NIDLE] = n_idle
+    tv[_T_NMAX] = n_max
+    tv[_T_FIDLE] = out[0, 0]
+    tv[_T_FMAX] = out[0, 1]
+    tv[_T_WFIDLE] = out[2, 0]
+    tv[_T_WFMAX] = out[2, 1]
+
+
 class FusedRHS:
     """``rhs(t, y)`` of an :class:`~ttt_cli.core.system.AircraftModel` through :func:`aircraft_rhs`
     (scalar ``t``, ``y`` (n,) or (n, k)). :meth:`build` returns None unless every model is a built-in
@@ -178,10 +270,21 @@ class FusedRHS:
         self._tkey = None
         self._tv = None
         self._tvec = np.empty(N_TIME)
-        self._design = model.propulsion.model.design
-        self._w2c = float(self._design.design_corrected_airflow_kg_s)
-        self._zero = np.zeros(1)
-        self._lim_ws = np.zeros((4, 2))
+        mission, loads = model.flight.mission, model.subsystems[0].loads
+        d = model.propulsion.model.design
+        sink = {"pao": 0, "fuel": 1, "air": 2}
+        e = np.empty(6)
+        e[[_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX]] = (d.idle_speed, d.flight_idle_speed, d.flight_idle_mach,
+                                                         d.tt4_max_K)
+        e[_E_MAXNC] = d.max_corrected_speed ** (1.0 / d.lp_speed_exponent)
+        e[_E_MAXN] = d.max_physical_speed
+        self._time_args = (
+            mission.time_s, mission._mach.c, mission._alt.c, mission.temp_offset_K, _ATM,
+            np.concatenate([np.asarray(ld[3], float) for ld in loads] + [np.empty(0)]),
+            np.concatenate([np.asarray(ld[4], float) for ld in loads] + [np.empty(0)]),
+            np.cumsum([0] + [len(ld[3]) for ld in loads]).astype(np.int64),
+            np.array([sink[ld[2]] for ld in loads], dtype=np.int64),
+            e, d._kernel_params, float(d.design_corrected_airflow_kg_s))
 
     @classmethod
     def build(cls, model):
@@ -254,36 +357,8 @@ class FusedRHS:
         return cls(model, args)
 
     def _time_vector(self, t: float) -> np.ndarray:
-        m = self._model
-        c = m.flight._condition(t)
-        # the flight-path angle depends on time alone: numpy's trigonometry, as vehicle.vehicle_forces
-        q = dynamic_pressure_Pa(c.ambient_density_kg_m3, c.airspeed_m_s)
-        gamma = flight_path_angle_rad(c.climb_rate_m_s, c.airspeed_m_s)
-        loads = m.subsystems[0]._sums(t)
-        tv = self._tvec
-        tv[:_T_NIDLE] = (c.ambient_temp_K, c.ambient_pressure_Pa, c.mach, q, np.sin(gamma), np.cos(gamma),
-                         c.acceleration_m_s2, loads["load_to_pao"], loads["load_to_fuel"], loads["load_to_air"])
-        self._engine_limits(c.ambient_temp_K, c.ambient_pressure_Pa, c.mach, tv)
-        return tv.copy()
-
-    def _engine_limits(self, T0, p0, M0, tv):
-        """``engine.engine_limits`` (no bleed, no offtake) into tv[_T_NIDLE:]: the same arithmetic
-        without the array wrappers (the cycle through the same kernel)."""
-        d = self._design
-        frac = min(max(M0 / d.flight_idle_mach, 0.0), 1.0)  # idle_spool_speed: IEEE ops only
-        n_idle = d.idle_speed - (d.idle_speed - d.flight_idle_speed) * frac
-        n_max = float(max_spool_speed(T0, p0, M0, d))
-        ws = self._lim_ws
-        ws[0, 0], ws[0, 1] = n_idle, n_max
-        ws[1, 0], ws[2, 0], ws[3, 0] = T0, p0, M0
-        v = _fm.turbofan_cycle(ws[0], ws[1, :1], ws[2, :1], ws[3, :1], self._w2c, self._zero, self._zero,
-                               d._kernel_params)
-        tv[_T_NIDLE] = n_idle
-        tv[_T_NMAX] = n_max
-        tv[_T_FIDLE] = v[0, 0]
-        tv[_T_FMAX] = v[0, 1]
-        tv[_T_WFIDLE] = v[2, 0]
-        tv[_T_WFMAX] = v[2, 1]
+        time_vector(t, *self._time_args, self._tvec)
+        return self._tvec.copy()
 
     def __call__(self, t, y):
         key = float(t)

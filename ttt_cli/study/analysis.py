@@ -21,6 +21,7 @@ def cases_frame(records: list[dict]) -> pd.DataFrame:
         row.update(r["metrics"] or {})
         row.update({f"pass:{k}": v for k, v in (r["limits"] or {}).items()})
         row["wall_s"] = r["wall_s"]
+        row["peak_rss_mb"] = r.get("peak_rss_mb")
         row["error"] = r["error"] or ""
         rows.append(row)
     return pd.DataFrame(rows).sort_values("case_id").reset_index(drop=True) if rows else pd.DataFrame()

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import sys
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -57,7 +58,18 @@ def run_case(params, case_id: int, key: str, overrides: dict, metrics, timeout_s
             raise
         rec.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
     rec["wall_s"] = time.perf_counter() - t0
+    rec["peak_rss_mb"] = peak_rss_mb()
     return rec
+
+
+def peak_rss_mb() -> float | None:
+    """This process's peak resident memory so far (MB), or None where the OS does not say."""
+    try:
+        import resource
+    except ImportError:          # Windows
+        return None
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return kb / (1 << 20) if sys.platform == "darwin" else kb / 1024.0   # macOS reports bytes
 
 
 def prepare(study: Study):
