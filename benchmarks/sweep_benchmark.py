@@ -1,12 +1,13 @@
 """Wall time of a sweep on 1 and 2 workers, the runner's overhead, and the two example studies.
 
-    python benchmarks/sweep_benchmark.py                 # everything (about 5 min on 2 cores)
-    python benchmarks/sweep_benchmark.py --no-examples   # only the 16-case grid on 1 and 2 workers
+    python benchmarks/sweep_benchmark.py                 # everything (about 3 min on 2 cores)
+    python benchmarks/sweep_benchmark.py --no-examples   # only the grids on 1 and 2 workers
     python benchmarks/sweep_benchmark.py --repeat 3      # best of 3 for the grid rows (noisy machine)
+    python benchmarks/sweep_benchmark.py --sizes 16      # only the 16-case grid
 
 Rows:
-- ``run_study, N worker(s)``: 16 cases of the default 2-hour mission (default parameters but a 4 x 4 grid
-  over ``pao.reservoir_mass`` and ``fuel.initial_mass``) through
+- ``run_study, N cases, W worker(s)``: N cases of the default 2-hour mission (default parameters but a
+  4 x N/4 grid over ``pao.reservoir_mass`` and ``fuel.initial_mass``) through
   :func:`ttt_cli.study.runner.run_study`, each configuration in a fresh interpreter (so no warm kernels
   or reused loky workers carry over from the previous row) into a fresh output folder with
   ``restart=True``. ``wall`` is run_study's own time (load + validate the parameters, run every case,
@@ -18,7 +19,13 @@ Rows:
 Columns: cases/min = cases / wall; mean case = mean simulate time per case (``wall_s`` stored with
 each case, measured in the worker); overhead = (wall x workers / cases - mean case) / mean case: the
 time per case that is not simulation (start-up, pickling, scheduling, the store, idle workers at the
-end). The first case in each worker process also loads the numba kernels (from
+end); peak RSS = the largest resident memory any worker reached (recorded with each case).
+Below the table: the per-case overhead at the margin, from two study sizes N1 < N2 on the same
+workers, (wall(N2) - wall(N1)) x workers / (N2 - N1) against the mean case: the runner's cost per
+case once the workers are up (pickling, scheduling, storing); and the Amdahl ceiling of the
+speed-up, (S + N c) / (S + N c / 2) with S the serial part of the 1-worker run (setup + the first
+case's extra time loading kernels) and c the median case: what perfect workers that cost nothing
+to start would give. The first case in each worker process also loads the numba kernels (from
 ``ttt_cli/core/__pycache__`` when cached, else it compiles them), so it is slower than the rest.
 ``other load`` is the CPU (in cores) that other processes used while a row ran: on a shared machine
 the speed-up is only meaningful when it is near 0 for both grid rows.
@@ -40,9 +47,17 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-N_CASES = 16
-GRID = {"pao.reservoir_mass": [40.0, 60.0, 80.0, 100.0],       # lb (default 60)
-        "fuel.initial_mass": [50000.0, 60000.0, 70000.0, 80000.0]}   # lb (default about 40,800)
+PAO_LEVELS = [40.0, 60.0, 80.0, 100.0]                # lb (default 60)
+FUEL_RANGE = (50000.0, 80000.0)                        # lb (default 90,000)
+
+
+def grid(n_cases: int) -> dict:
+    """4 PAO masses x n_cases/4 fuel masses (16 cases: 50, 60, 70, 80 klb)."""
+    n_fuel = max(1, n_cases // len(PAO_LEVELS))
+    fuel = [float(v) for v in (FUEL_RANGE[0] + (FUEL_RANGE[1] - FUEL_RANGE[0]) * k / max(n_fuel - 1, 1)
+                               for k in range(n_fuel))]
+    return {"pao.reservoir_mass": PAO_LEVELS, "fuel.initial_mass": fuel}
+
 METRICS = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp", "margin:lca_supply_temp", "passed"]
 TARGET_SPEEDUP = 1.8
 TARGET_OVERHEAD_PCT = 5.0
@@ -51,37 +66,90 @@ TARGET_OVERHEAD_PCT = 5.0
 def _case_stats(store: Path) -> dict:
     db = sqlite3.connect(store)
     try:
-        rows = db.execute("SELECT status, wall_s FROM cases ORDER BY finished_at").fetchall()
+        rows = db.execute("SELECT status, wall_s, peak_rss_mb FROM cases ORDER BY finished_at").fetchall()
     finally:
         db.close()
-    walls = [w for _, w in rows if w is not None]
-    return {"cases": len(rows), "failed": sum(s != "ok" for s, _ in rows),
+    walls = [w for _, w, _ in rows if w is not None]
+    rss = [m for _, _, m in rows if m is not None]
+    return {"cases": len(rows), "failed": sum(s != "ok" for s, _, _ in rows),
+            "peak_rss_mb": max(rss) if rss else float("nan"),
             "mean_case_s": statistics.fmean(walls) if walls else float("nan"),
             "median_case_s": statistics.median(walls) if walls else float("nan"),
             "max_case_s": max(walls) if walls else float("nan")}
 
 
-def child(workers: int, out: Path) -> None:
-    """In a fresh interpreter: run the 16-case grid with ``workers`` and print its numbers as JSON."""
+def _timed_run_case(*args, **kwargs):
+    """run_case, plus when (wall clock) and in which process it ran: the gaps between one worker's
+    consecutive cases are the runner's own per-case cost in the worker (result pickling, handing over
+    the next case), measured directly."""
+    from ttt_cli.study import runner
+    start = time.time()
+    # in the benchmark's own process run_case is this wrapper; in a loky worker it is the original
+    rec = getattr(runner, "_untimed_run_case", runner.run_case)(*args, **kwargs)
+    rec["_span"] = (os.getpid(), start, time.time())
+    return rec
+
+
+def _gaps(spans: list) -> dict:
+    by_pid: dict = {}
+    for pid, start, end in spans:
+        by_pid.setdefault(pid, []).append((start, end))
+    gaps = []
+    for runs in by_pid.values():
+        runs.sort()
+        gaps += [b[0] - a[1] for a, b in zip(runs, runs[1:])]
+    return {"mean_gap_ms": 1e3 * statistics.fmean(gaps) if gaps else float("nan"),
+            "max_gap_ms": 1e3 * max(gaps) if gaps else float("nan")}
+
+
+def child(workers: int, n_cases: int, out: Path) -> None:
+    """In a fresh interpreter: run the grid of ``n_cases`` with ``workers``; print its numbers as JSON."""
+    from ttt_cli.study import runner
     from ttt_cli.study.runner import run_study
     from ttt_cli.study.spec import parse_study
+    runner._untimed_run_case, runner.run_case = runner.run_case, _timed_run_case
+    spans = []
     study = parse_study({"name": "sweep_benchmark", "method": "grid", "workers": workers, "metrics": METRICS,
-                         "parameters": {k: {"levels": v} for k, v in GRID.items()}})
+                         "parameters": {k: {"levels": v} for k, v in grid(n_cases).items()}})
     marks = {}
 
     def progress(kind, outcome, rec=None):
         now = time.perf_counter()
         if kind == "start":
             marks["setup_s"] = now - t0
-        elif "first_s" not in marks:
-            marks["first_s"] = now - t0
-            marks["first_case_s"] = rec["wall_s"]
+        else:
+            spans.append(rec.pop("_span"))
+            if "first_s" not in marks:
+                marks["first_s"] = now - t0
+                marks["first_case_s"] = rec["wall_s"]
 
     t0 = time.perf_counter()
     outcome = run_study(study, out, workers=workers, restart=True, progress=progress)
     wall = time.perf_counter() - t0
     stats = _case_stats(outcome.store_path)
-    print(json.dumps({"wall_s": wall, "runner_wall_s": outcome.wall_s, "ran": outcome.ran, **marks, **stats}))
+    print(json.dumps({"wall_s": wall, "runner_wall_s": outcome.wall_s, "ran": outcome.ran, **marks, **stats,
+                      **_gaps(spans)}))
+
+
+_CONCURRENT = r"""
+import sys, time, ttt_cli
+p = ttt_cli.load_params()
+ttt_cli.simulate(p)
+t = time.perf_counter()
+for _ in range(int(sys.argv[1])):
+    ttt_cli.simulate(p)
+print((time.perf_counter() - t) / int(sys.argv[1]))
+"""
+
+
+def machine_scaling(n: int = 8) -> tuple[float, float]:
+    """Mean simulate time of the default mission in one process alone, and in two processes at once
+    (no runner at all): how much two simultaneous missions slow each other on this machine."""
+    cmd = [sys.executable, "-c", _CONCURRENT, str(n)]
+    alone = float(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    pair = [float(pr.communicate()[0]) for pr in procs]
+    return alone, statistics.fmean(pair)
 
 
 def _machine_busy_s() -> float:
@@ -104,8 +172,9 @@ def _measured(cmd: list[str]) -> tuple[subprocess.CompletedProcess, float, float
     return r, t1 - t0, max(0.0, ((b1 - b0) - own) / (t1 - t0))
 
 
-def _run_child(workers: int, out: Path) -> dict:
-    r, _, other = _measured([sys.executable, __file__, "--child", str(workers), "--out", str(out)])
+def _run_child(workers: int, n_cases: int, out: Path) -> dict:
+    r, _, other = _measured([sys.executable, __file__, "--child", str(workers), "--cases", str(n_cases),
+                             "--out", str(out)])
     if r.returncode != 0:
         raise SystemExit(f"benchmark child ({workers} workers) failed:\n{r.stdout}\n{r.stderr}")
     return dict(json.loads(r.stdout.strip().splitlines()[-1]), other_load=other)
@@ -134,13 +203,17 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--child", type=int, default=None, help=argparse.SUPPRESS)
     ap.add_argument("--out", default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--cases", type=int, default=16, help=argparse.SUPPRESS)
+    ap.add_argument("--sizes", default="16,64",
+                    help="study sizes (cases, multiples of 4) to run on 1 and 2 workers; default 16,64")
     ap.add_argument("--no-examples", action="store_true", help="skip the example studies")
     ap.add_argument("--repeat", type=int, default=1,
                     help="run the 1- and 2-worker grid this many times (alternating) and keep the fastest of each")
     args = ap.parse_args(argv)
     if args.child is not None:
-        child(args.child, Path(args.out))
+        child(args.child, args.cases, Path(args.out))
         return
+    sizes = sorted({int(v) for v in args.sizes.split(",")})
 
     root = Path(tempfile.mkdtemp(prefix="ttt_sweep_bench_"))
     cache = ROOT / "ttt_cli" / "core" / "__pycache__"
@@ -149,27 +222,28 @@ def main(argv=None) -> None:
           f"cpu_count={os.cpu_count()}, python {platform.python_version()}")
     print(f"numba kernel cache: {n_cached} kernel index files in {cache.relative_to(ROOT)}")
     print(f"outputs under {root}")
-    print(f"grid: {N_CASES} cases of the default mission, " +
-          " x ".join(f"{k} {[int(v) for v in lv]} lb" for k, lv in GRID.items()))
+    print("grids: " + "; ".join(f"{n} cases = pao.reservoir_mass {PAO_LEVELS} lb x fuel.initial_mass "
+                                f"{len(grid(n)['fuel.initial_mass'])} levels {FUEL_RANGE[0]:.0f}-{FUEL_RANGE[1]:.0f} lb"
+                                for n in sizes))
     print()
 
-    best: dict[int, dict] = {}
+    best: dict[tuple[int, int], dict] = {}
     for k in range(max(1, args.repeat)):
-        for w in (1, 2):
-            d = _run_child(w, root / f"grid_{w}w_{k + 1}")
-            d["workers"] = w
-            if args.repeat > 1:
-                print(f"  grid run {k + 1}, {w} worker(s): {d['wall_s']:.1f} s wall, mean case "
-                      f"{d['mean_case_s']:.2f} s, other load {d['other_load']:.2f} cores")
-            if w not in best or d["wall_s"] < best[w]["wall_s"]:
-                best[w] = d
+        for n in sizes:
+            for w in (1, 2):
+                d = _run_child(w, n, root / f"grid_{n}c_{w}w_{k + 1}")
+                d["workers"] = w
+                if args.repeat > 1:
+                    print(f"  run {k + 1}, {n} cases, {w} worker(s): {d['wall_s']:.1f} s wall, mean case "
+                          f"{d['mean_case_s']:.2f} s, other load {d['other_load']:.2f} cores")
+                if (n, w) not in best or d["wall_s"] < best[(n, w)]["wall_s"]:
+                    best[(n, w)] = d
     if args.repeat > 1:
         print(f"(fastest of {args.repeat} runs below)\n")
-    rows = [(f"run_study, {w} worker{'s' if w > 1 else ''}", best[w]) for w in (1, 2)]
-    base_wall = rows[0][1]["wall_s"]
 
     hdr = (f"{'run':44s} {'cases':>5s} {'failed':>6s} {'wall s':>8s} {'speed-up':>8s} {'cases/min':>9s} "
-           f"{'mean case s':>11s} {'median s':>8s} {'slowest s':>9s} {'overhead':>8s} {'other load':>10s}")
+           f"{'mean case s':>11s} {'median s':>8s} {'slowest s':>9s} {'overhead':>8s} {'peak RSS MB':>11s} "
+           f"{'other load':>10s}")
     print(hdr)
     print("-" * len(hdr))
 
@@ -179,12 +253,15 @@ def main(argv=None) -> None:
         sp = f"{speedup:.2f}x" if speedup is not None else ""
         print(f"{name:44s} {d['cases']:5d} {d['failed']:6d} {d['wall_s']:8.1f} {sp:>8s} "
               f"{d['cases'] / d['wall_s'] * 60:9.1f} {d['mean_case_s']:11.2f} {d['median_case_s']:8.2f} "
-              f"{d['max_case_s']:9.2f} {ov:7.1f}% {d['other_load']:10.2f}")
+              f"{d['max_case_s']:9.2f} {ov:7.1f}% {d['peak_rss_mb']:11.0f} {d['other_load']:10.2f}")
         return ov
 
     ovs = {}
-    for name, d in rows:
-        ovs[d["workers"]] = line(name, d, base_wall / d["wall_s"] if d["workers"] > 1 else None)
+    for n in sizes:
+        for w in (1, 2):
+            d = best[(n, w)]
+            ovs[(n, w)] = line(f"run_study, {n} cases, {w} worker{'s' if w > 1 else ''}", d,
+                               best[(n, 1)]["wall_s"] / d["wall_s"] if w > 1 else None)
 
     examples = []
     if not args.no_examples:
@@ -193,16 +270,40 @@ def main(argv=None) -> None:
             examples.append((name, d))
             line(f"ttt sweep studies/{name}.toml ({d['workers']} w)", d, None, overhead_wall=d["sweep_s"])
     print()
-    speedup = base_wall / rows[1][1]["wall_s"]
-    print(f"speed-up 1 -> 2 workers: {speedup:.2f}x (target >= {TARGET_SPEEDUP}x: "
-          f"{'met' if speedup >= TARGET_SPEEDUP else 'NOT met'})")
-    print(f"runner overhead per case, 2 workers: {ovs[2]:.1f} % (target <= {TARGET_OVERHEAD_PCT:g} %: "
-          f"{'met' if ovs[2] <= TARGET_OVERHEAD_PCT else 'NOT met'}); 1 worker: {ovs[1]:.1f} %")
-    for name, d in rows:
-        start = d["first_s"] - d["setup_s"] - d["first_case_s"]
-        print(f"  {name}: setup (load + validate parameters, open the store) {d['setup_s']:.2f} s; first case "
-              f"back {d['first_s'] - d['setup_s']:.2f} s later, {d['first_case_s']:.2f} s of it simulating "
-              f"-> {start:.2f} s to start a worker and hand it the case")
+    for n in sizes:
+        one, two = best[(n, 1)], best[(n, 2)]
+        speedup = one["wall_s"] / two["wall_s"]
+        serial = one["setup_s"] + max(0.0, one["first_case_s"] - one["median_case_s"])
+        c = one["median_case_s"]
+        ceiling = (serial + n * c) / (serial + n * c / 2)
+        print(f"{n} cases: speed-up 1 -> 2 workers {speedup:.2f}x (target >= {TARGET_SPEEDUP}x: "
+              f"{'met' if speedup >= TARGET_SPEEDUP else 'NOT met'}); Amdahl ceiling {ceiling:.2f}x "
+              f"(serial {serial:.2f} s: setup {one['setup_s']:.2f} s + first case's kernel loading "
+              f"{serial - one['setup_s']:.2f} s; median case {c:.2f} s)")
+        print(f"  overhead incl. start-up, 2 workers: {ovs[(n, 2)]:.1f} % (target <= {TARGET_OVERHEAD_PCT:g} %: "
+              f"{'met' if ovs[(n, 2)] <= TARGET_OVERHEAD_PCT else 'NOT met'}); 1 worker: {ovs[(n, 1)]:.1f} %")
+        for w in (1, 2):
+            d = best[(n, w)]
+            start = d["first_s"] - d["setup_s"] - d["first_case_s"]
+            print(f"  {w} worker(s): setup (load + validate parameters, open the store) {d['setup_s']:.2f} s; "
+                  f"first case back {d['first_s'] - d['setup_s']:.2f} s later, {d['first_case_s']:.2f} s of it "
+                  f"simulating -> {start:.2f} s to start a worker and hand it the case")
+        print(f"  between one worker's consecutive cases (2 workers): mean {two['mean_gap_ms']:.1f} ms, "
+              f"max {two['max_gap_ms']:.1f} ms = {two['mean_gap_ms'] / 1e3 / two['mean_case_s'] * 100:.1f} % of a "
+              f"case: the runner's own per-case cost in the workers (target <= {TARGET_OVERHEAD_PCT:g} %)")
+    alone, pair = machine_scaling()
+    print(f"machine: one default mission {alone:.3f} s alone, {pair:.3f} s with two running at once (no runner):"
+          f" 2 processes give at most {2 * alone / pair:.2f}x here")
+    for a, b in zip(sizes, sizes[1:]):
+        for w in (1, 2):
+            da, db = best[(a, w)], best[(b, w)]
+            per_case = (db["wall_s"] - da["wall_s"]) * w / (b - a)
+            mean = (da["mean_case_s"] * a + db["mean_case_s"] * b) / (a + b)
+            marginal = (per_case - mean) / mean * 100.0
+            print(f"per-case overhead at the margin ({a} -> {b} cases, {w} worker{'s' if w > 1 else ''}): "
+                  f"{per_case:.3f} s of wall per case vs {mean:.3f} s simulating = {marginal:+.1f} %"
+                  + (f" (target <= {TARGET_OVERHEAD_PCT:g} %: {'met' if marginal <= TARGET_OVERHEAD_PCT else 'NOT met'})"
+                     if w == 2 else ""))
     for name, d in examples:
         note = {0: "ok", 1: "exit 1: some cases failed"}.get(d["rc"], f"exit {d['rc']}")
         print(f"ttt sweep {name}: {d['wall_s']:.1f} s for the command, {d['sweep_s']:.1f} s in the runner; "

@@ -82,3 +82,41 @@ def test_trimmed_bdf_matches_scipy():
     for (t1, y1), (t2, y2) in zip(ta, tb):
         assert t1 == pytest.approx(t2, rel=1e-12)
         np.testing.assert_allclose(y1, y2, rtol=1e-10, atol=1e-12)
+
+
+def test_time_vector_kernel_equals_the_python_models_exactly(default_params):
+    """Flight condition, loads and engine limits from the compiled time kernel are the generic path's
+    numbers bit for bit, at waypoints, between them and outside the mission."""
+    from ttt_cli.core import fastrhs as fr
+    from ttt_cli.core.atmosphere import dynamic_pressure_Pa
+    from ttt_cli.core.engine import engine_limits
+    from ttt_cli.core.vehicle import flight_path_angle_rad
+    m = AircraftModel(default_params)
+    m.rhs(0.0, m.initial_state())
+    fused = m._fused
+    waypoints = list(m.flight.mission.time_s)
+    times = waypoints + [w + 0.5 for w in waypoints] + list(np.linspace(-10.0, m.flight.mission.duration_s + 60, 400))
+    design = m.propulsion.model.design
+    for t in times:
+        tv = fused._time_vector(float(t))
+        c = m.flight.mission.condition(float(t))
+        gamma = flight_path_angle_rad(c.climb_rate_m_s, c.airspeed_m_s)
+        loads = m.subsystems[0]._sums_at(float(t))
+        lim = engine_limits(c.ambient_temp_K, c.ambient_pressure_Pa, c.mach, design)
+        expected = {fr._T_T0: c.ambient_temp_K, fr._T_P0: c.ambient_pressure_Pa, fr._T_M: c.mach,
+                    fr._T_Q: dynamic_pressure_Pa(c.ambient_density_kg_m3, c.airspeed_m_s),
+                    fr._T_SING: np.sin(gamma), fr._T_COSG: np.cos(gamma), fr._T_ACC: c.acceleration_m_s2,
+                    fr._T_QPAO: loads["load_to_pao"], fr._T_QFUEL: loads["load_to_fuel"],
+                    fr._T_QAIR: loads["load_to_air"]}
+        for i, v in expected.items():
+            assert tv[i] == float(v), (t, i, tv[i], v)
+        for i, v in zip((fr._T_NIDLE, fr._T_NMAX, fr._T_FIDLE, fr._T_FMAX, fr._T_WFIDLE, fr._T_WFMAX), lim):
+            assert tv[i] == float(v), (t, i, tv[i], v)
+
+
+def test_fused_kernel_is_bit_identical_along_the_mission(default_params):
+    m = AircraftModel(default_params)
+    scales = np.array([s.scale for s in m.state_specs])
+    y0, _ = m._settled_initial_state(scales)
+    for t in np.linspace(0.0, m.flight.mission.duration_s, 120):
+        np.testing.assert_array_equal(m.rhs(float(t), y0), m.evaluate(float(t), y0)[0])

@@ -212,7 +212,8 @@ def _pchip(x, c, t):
 @_jit
 def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, d, w2c, tv):
     """Everything that depends on mission time alone, into ``tv`` (layout ``_T_*``): flight condition
-    (``Mission.condition``), dynamic pressure and flight-path angle, heat loads per sink (``lsink``
+    (``Mission.condition``), dynamic pressure, sin of the flight-path angle (clipped climb rate over
+    airspeed; ``_T_COSG`` is left to the caller), heat loads per sink (``lsink``
     0 PAO, 1 fuel, 2 air; tables concatenated in ``lx``, ``ly`` with offsets ``loff``) and the engine
     limits at idle and maximum speed (``engine_limits`` without bleed or offtake)."""
     h, dh = _pchip(mx, alt_c, t)
@@ -226,13 +227,11 @@ def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, 
     dadh = 0.5 * (a_up - a_dn)
     v = m * a
     dv = dm * a + m * dadh * dh
-    gamma = np.arcsin(min(max(dh / max(v, 1.0), -0.866), 0.866))
     tv[_T_T0] = temp
     tv[_T_P0] = p
     tv[_T_M] = m
     tv[_T_Q] = 0.5 * rho * v * v
-    tv[_T_SING] = np.sin(gamma)
-    tv[_T_COSG] = np.cos(gamma)
+    tv[_T_SING] = min(max(dh / max(v, 1.0), -0.866), 0.866)   # the caller takes sin/cos(asin(.))
     tv[_T_ACC] = dv
     q3 = np.zeros(3)
     for k in range(loff.shape[0] - 1):
@@ -357,8 +356,13 @@ class FusedRHS:
         return cls(model, args)
 
     def _time_vector(self, t: float) -> np.ndarray:
-        time_vector(t, *self._time_args, self._tvec)
-        return self._tvec.copy()
+        tv = self._tvec
+        time_vector(t, *self._time_args, tv)
+        # the flight-path angle's trigonometry through numpy, as vehicle.vehicle_forces: numba's libm
+        # sin differs from numpy's in the last bit at some angles, and the paths are to agree exactly
+        gamma = np.arcsin(tv[_T_SING])
+        tv[_T_SING], tv[_T_COSG] = np.sin(gamma), np.cos(gamma)
+        return tv.copy()
 
     def __call__(self, t, y):
         key = float(t)
