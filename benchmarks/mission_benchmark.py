@@ -7,7 +7,11 @@ Rows:
 - cold process: a fresh interpreter with an empty numba cache (``NUMBA_CACHE_DIR`` set to a new
   temporary directory), so every kernel is compiled: what the first run on a new machine / in CI costs;
 - warm process: a fresh interpreter reusing that cache (kernels loaded, not compiled);
-- warm in-process: a second ``simulate`` in one interpreter (kernels already loaded).
+- warm in-process: ``simulate`` again in one interpreter (kernels already loaded), median of 7 runs
+  (min and max beside it): the cost of a mission in a sweep worker;
+- generic path: the same, with the whole-aircraft kernel switched off, i.e. what a run with any plugin
+  model costs (every subsystem through Python and numpy, the path all models had before the fused
+  kernel), median of 3.
 Each process row gives the time of ``import ttt_cli`` + ``load_params`` + ``simulate`` and of
 ``simulate`` alone.
 """
@@ -17,6 +21,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -36,8 +41,9 @@ print(json.dumps({"total": t2 - t0, "simulate": t2 - t1, "solver": r.metadata["s
 """
 
 
-def _child(cache_dir: str) -> dict:
-    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
+def _child(cache_dir: str | None) -> dict:
+    """One fresh interpreter; ``cache_dir`` None = the package's own kernel cache."""
+    env = dict(os.environ) if cache_dir is None else dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     out = subprocess.run([sys.executable, "-c", _CHILD], env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -87,19 +93,39 @@ def main(argv=None) -> None:
     with tempfile.TemporaryDirectory(prefix="ttt-numba-") as cache:
         if not args.no_cold:
             rows.append(("cold process (compiles kernels)", _child(cache)))
-        rows.append(("warm process (kernel cache)", _child(cache)))
+        # after a cold row, its fresh cache; else the package's (compiled by any earlier run)
+        rows.append(("warm process (kernel cache)", _child(None if args.no_cold else cache)))
 
     import ttt_cli
+    from ttt_cli.core import fastrhs
     from ttt_cli.core.system import AircraftModel
     p = ttt_cli.load_params()
     ttt_cli.simulate(p)
-    t0 = time.perf_counter()
-    r = ttt_cli.simulate(p)
-    t1 = time.perf_counter()
-    rows.append(("warm in-process (2nd simulate)", {"total": None, "simulate": t1 - t0,
+
+    def timed(n):
+        walls, res = [], None
+        for _ in range(n):
+            t0 = time.perf_counter()
+            res = ttt_cli.simulate(p)
+            walls.append(time.perf_counter() - t0)
+        return statistics.median(walls), min(walls), max(walls), res
+
+    med, lo, hi, r = timed(7)
+    rows.append((f"warm in-process (median of 7)", {"total": None, "simulate": med, "range": (lo, hi),
                                                      "solver": r.metadata["solver"],
                                                      "settle": r.metadata["settle_solver"],
                                                      "closure": r.metadata["energy_ledger"]["closure_error"]}))
+    build = fastrhs.FusedRHS.build
+    fastrhs.FusedRHS.build = classmethod(lambda cls, model: None)
+    try:
+        gmed, glo, ghi, g = timed(3)
+    finally:
+        fastrhs.FusedRHS.build = build
+    rows.append(("generic path (plugin models)", {"total": None, "simulate": gmed, "range": (glo, ghi),
+                                                  "solver": g.metadata["solver"],
+                                                  "settle": g.metadata["settle_solver"],
+                                                  "closure": g.metadata["energy_ledger"]["closure_error"]}))
+    same = all(np.array_equal(r.columns[k], g.columns[k]) for k in r.columns)
 
     print(f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
           f"cpu_count={os.cpu_count()}, python {platform.python_version()}")
@@ -113,8 +139,11 @@ def main(argv=None) -> None:
         rhs = s["n_rhs_evals"] + st.get("n_rhs_evals", 0)
         jac = s["n_jac_evals"] + st.get("n_jac_evals", 0)
         lu = s["n_lu_decomps"] + st.get("n_lu_decomps", 0)
-        print(f"{name:34s} {tot:>8s} {d['simulate']:10.2f} {steps:6d} {rhs:6d} {jac:5d} {lu:5d} {d['closure']:10.2e}")
+        rng = f"  ({d['range'][0]:.2f}-{d['range'][1]:.2f})" if "range" in d else ""
+        print(f"{name:34s} {tot:>8s} {d['simulate']:10.2f} {steps:6d} {rhs:6d} {jac:5d} {lu:5d} {d['closure']:10.2e}"
+              f"{rng}")
     print("(steps/RHS/Jac/LU: mission + settle pre-run)")
+    print(f"fused and generic paths give {'bit-identical' if same else 'DIFFERENT'} time series")
 
     model = AircraftModel(p)
     i = len(r.timeseries) // 3

@@ -13,6 +13,7 @@ G. D. Byrne, A. C. Hindmarsh, ACM TOMS 1 (1975); E. Hairer, G. Wanner, *Solving 
 """
 from __future__ import annotations
 
+import math
 from warnings import warn
 
 import numpy as np
@@ -27,8 +28,10 @@ EPS = np.finfo(float).eps
 
 
 def norm(x):
-    """RMS norm."""
-    return np.linalg.norm(x) / x.size ** 0.5
+    """RMS norm: ``np.linalg.norm(x) / sqrt(n)`` with the same operations (sqrt of x.x) without its
+    wrapper (~3 us a call, ~7,000 calls a mission)."""
+    x = x.ravel()
+    return math.sqrt(x.dot(x)) / x.size ** 0.5
 
 
 def compute_R(order, factor):
@@ -57,7 +60,7 @@ def solve_bdf_system(fun, t_new, y_predict, c, psi, LU, solve_lu, scale, tol):
     converged = False
     for k in range(NEWTON_MAXITER):
         f = fun(t_new, y)
-        if not np.all(np.isfinite(f)):
+        if not np.isfinite(f).all():
             break
 
         dy = solve_lu(LU, c * f - psi - d)
