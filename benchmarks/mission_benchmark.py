@@ -98,7 +98,7 @@ def main(argv=None) -> None:
 
     import ttt_cli
     from ttt_cli.core import fastrhs
-    from ttt_cli.core.system import AircraftModel
+    from ttt_cli.api import build_model
     p = ttt_cli.load_params()
     ttt_cli.simulate(p)
 
@@ -111,7 +111,7 @@ def main(argv=None) -> None:
         return statistics.median(walls), min(walls), max(walls), res
 
     med, lo, hi, r = timed(7)
-    rows.append((f"warm in-process (median of 7)", {"total": None, "simulate": med, "range": (lo, hi),
+    rows.append(("warm in-process (median of 7)", {"total": None, "simulate": med, "range": (lo, hi),
                                                      "solver": r.metadata["solver"],
                                                      "settle": r.metadata["settle_solver"],
                                                      "closure": r.metadata["energy_ledger"]["closure_error"]}))
@@ -145,7 +145,7 @@ def main(argv=None) -> None:
     print("(steps/RHS/Jac/LU: mission + settle pre-run)")
     print(f"fused and generic paths give {'bit-identical' if same else 'DIFFERENT'} time series")
 
-    model = AircraftModel(p)
+    model = build_model(p)
     i = len(r.timeseries) // 3
     ts = r.timeseries["time_s"].to_numpy()
     # a mid-mission state: rerun the mission's trajectory is not stored, so integrate to there cheaply

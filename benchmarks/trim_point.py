@@ -11,6 +11,7 @@ import numpy as np
 
 import ttt_cli
 from ttt_cli.core.solver import SolverSettings, integrate
+from ttt_cli.api import build_model
 from ttt_cli.core.system import AircraftModel
 
 
@@ -50,7 +51,7 @@ def main():
     p = ttt_cli.load_params()
     if a.set:
         p = p.with_overrides({k: float(v) for k, v in (s.split("=") for s in a.set)})
-    model = AircraftModel(p)
+    model = build_model(p)
     buses = [trim(model, m) for m in a.minutes]
     print(f"{'':28s}" + "".join(f"{m:>10.0f}" for m in a.minutes) + "  (mission min)")
     for k, f, u in KEYS:

@@ -7,21 +7,21 @@ import numpy as np
 import pytest
 
 import ttt_cli
-from ttt_cli.core.system import AircraftModel
+from ttt_cli.api import build_model
 
 HERE = Path(__file__).parent / "plugin_files"
 
 
 @pytest.fixture(scope="module")
 def model_and_states(default_params, default_result):
-    m = AircraftModel(default_params)
+    m = build_model(default_params)
     names = [s.name for s in m.state_specs]
     ts = default_result.timeseries
     return m, names, ts
 
 
 def test_fused_kernel_equals_generic_evaluate(default_params):
-    m = AircraftModel(default_params)
+    m = build_model(default_params)
     scales = np.array([s.scale for s in m.state_specs])
     y0, _ = m._settled_initial_state(scales)
     rng = np.random.default_rng(1)
@@ -48,7 +48,7 @@ def test_fused_kernel_is_off_for_plugin_models(tmp_path):
             row[1].value = "test.double"
     wb.save(wb_path)
     p = ttt_cli.load_params(wb_path, plugins=[HERE / "double_pump.py"])
-    m = AircraftModel(p, ttt_cli.api.model_catalog(p.plugin_paths))
+    m = build_model(p)
     y = m.initial_state()
     m.rhs(0.0, y)
     assert m._fused is False
@@ -91,7 +91,7 @@ def test_time_vector_kernel_equals_the_python_models_exactly(default_params):
     from ttt_cli.core.atmosphere import dynamic_pressure_Pa
     from ttt_cli.core.engine import engine_limits
     from ttt_cli.core.vehicle import flight_path_angle_rad
-    m = AircraftModel(default_params)
+    m = build_model(default_params)
     m.rhs(0.0, m.initial_state())
     fused = m._fused
     waypoints = list(m.flight.mission.time_s)
@@ -115,7 +115,7 @@ def test_time_vector_kernel_equals_the_python_models_exactly(default_params):
 
 
 def test_fused_kernel_is_bit_identical_along_the_mission(default_params):
-    m = AircraftModel(default_params)
+    m = build_model(default_params)
     scales = np.array([s.scale for s in m.state_specs])
     y0, _ = m._settled_initial_state(scales)
     for t in np.linspace(0.0, m.flight.mission.duration_s, 120):

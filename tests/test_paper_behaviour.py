@@ -111,8 +111,7 @@ def test_required_tms_channels(us):
 
 def test_fluid_property_range_warning_once_per_fluid_and_channel(default_params, default_result):
     """Properties clamp outside their fits; the run says so in its metadata, once per channel."""
-    from ttt_cli.core.system import AircraftModel
-    model = AircraftModel(default_params)
+    model = ttt_cli.api.build_model(default_params)
     ts = default_result.timeseries.copy()
     assert model._fluid_range_warnings(ts) == []             # the default mission stays inside every fit
     ts.loc[100:200, "fuel_tank_temp_K"] = 500.0               # JP-8 fit ends at 453 K

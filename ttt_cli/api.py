@@ -54,12 +54,18 @@ def load_params(path: str | Path | None = None, plugins=()) -> Params:
     return params
 
 
+def build_model(params: Params):
+    """The :class:`~ttt_cli.core.system.AircraftModel` of ``params``, its models built through this
+    process's plugins (built-ins, installed entry points, the files in ``params.plugin_paths``)."""
+    from .core.system import AircraftModel
+    return AircraftModel(params, model_catalog(params.plugin_paths))
+
+
 def simulate(params: Params, progress: Callable[[float, float], None] | None = None) -> Result:
     """Fly the mission with ``params``; ``progress(t_s, t_end_s)`` is called after every solver step."""
-    from .core.system import AircraftModel
     wall0 = time.perf_counter()
     from .core.limits import limit_specs_from_table
-    model = AircraftModel(params, model_catalog(params.plugin_paths))
+    model = build_model(params)
     result = model.run(progress)
     result.limits = result.evaluate_limits(limit_specs_from_table(params.table("Limits")))
     result.metadata.update({

@@ -43,8 +43,23 @@ class LimitResult:
 
     def as_dict(self) -> dict:
         d = asdict(self)
-        d["windows"] = "; ".join(f"{a / 60:.1f}-{b / 60:.1f} min" for a, b in self.windows)
+        d["windows"] = format_windows(self.windows)
         return d
+
+
+def format_windows(windows, sep: str = "; ", dash: str = "-", max_shown: int | None = None,
+                   unit_each: bool = True) -> str:
+    """Violation windows in minutes: ``[(1668, 1986), ...]`` s → ``"27.8-33.1 min; ..."`` (empty
+    when none). ``max_shown`` shortens long lists with ``(+k more)``; ``unit_each=False`` writes the
+    unit once at the end (``"27.8–33.1, 63.6–68.2 min"``)."""
+    shown = windows if max_shown is None else windows[:max_shown]
+    unit = " min" if unit_each else ""
+    text = sep.join(f"{a / 60:.1f}{dash}{b / 60:.1f}{unit}" for a, b in shown)
+    if shown and not unit_each:
+        text += " min"
+    if len(shown) < len(windows):
+        text += f" (+{len(windows) - len(shown)} more)"
+    return text
 
 
 def limit_specs_from_table(table) -> list[LimitSpec]:

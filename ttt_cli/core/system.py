@@ -168,12 +168,12 @@ class EnergyLedger(Subsystem):
 class AircraftModel:
     """Assembles the subsystems named by the parameters into one ODE and runs the mission."""
 
-    def __init__(self, params: Params, models=None):
+    def __init__(self, params: Params, models):
+        """``models``: what builds the models and fluids the parameters name (a
+        :class:`~ttt_cli.plugins.catalog.ModelCatalog`; :func:`ttt_cli.api.build_model` passes the
+        process's plugin set). The core never looks plugins up itself."""
         from .tms import (FuelSystem, HeatExchangerBlock, HeatLoads, IntegratedPowerPackage, OilLoop, PaoLoop,
                           pump_maps, turbo_maps)
-        if models is None:  # the built-in models (and installed plugins), through the plugin registry
-            from ..api import model_catalog
-            models = model_catalog(params.plugin_paths)
         factory = models
         self.params = params
         self.flight = FlightSubsystem(params)

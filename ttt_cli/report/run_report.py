@@ -24,7 +24,7 @@ import pandas as pd
 from ..core import units
 from ..core.channels import Channel, suffix_unit
 from ..core.errors import InputError, Problem
-from ..core.limits import LimitResult, LimitSpec, evaluate_limits, limit_specs_from_table
+from ..core.limits import LimitResult, LimitSpec, evaluate_limits, format_windows, limit_specs_from_table
 from ..core.results import Result
 from . import plots, xlsx
 from .tables import write_timeseries_csv
@@ -213,11 +213,6 @@ def _limit_record(r: LimitResult) -> dict:
         "time_outside_min": r.time_outside_s / 60.0, "margin": r.margin,
         "windows": format_windows(r.windows), "description": r.description,
     }
-
-
-def format_windows(windows, sep: str = "; ") -> str:
-    """``[(1668, 1986), ...]`` s → ``"27.8-33.1 min; ..."`` (empty when none)."""
-    return sep.join(f"{a / 60:.1f}-{b / 60:.1f} min" for a, b in windows)
 
 
 def limits_frame(limit_results: Iterable[LimitResult]) -> pd.DataFrame:

@@ -1,11 +1,10 @@
 """Limits in the terminal: a rich table and a one-line verdict."""
 from __future__ import annotations
 
-
 from rich.table import Table
 from rich.text import Text
 
-from ..core.limits import LimitResult
+from ..core.limits import LimitResult, format_windows
 from .plots import pretty_unit
 
 
@@ -16,11 +15,7 @@ def _limit_results(source) -> list[LimitResult]:
 
 
 def _windows_text(windows, max_shown: int = 4) -> str:
-    if not windows:
-        return "—"
-    parts = [f"{a / 60:.1f}–{b / 60:.1f}" for a, b in windows[:max_shown]]
-    more = f" (+{len(windows) - max_shown} more)" if len(windows) > max_shown else ""
-    return ", ".join(parts) + " min" + more
+    return format_windows(windows, ", ", "–", max_shown, unit_each=False) if windows else "—"
 
 
 def limits_table(source, title: str = "thermal limits") -> Table:

@@ -105,9 +105,9 @@ def warm_worker(plugin_paths: tuple[str, ...] = ()) -> dict:
     import ttt_cli
     from ..core.defaults import default_schema
     from ..core.params import params_from_defaults
-    from ..core.system import AircraftModel
     p = params_from_defaults(default_schema())   # no workbook to read: the point is the imports and kernels
-    m = AircraftModel(p, ttt_cli.api.model_catalog(tuple(plugin_paths)))
+    p.plugin_paths = tuple(plugin_paths)
+    m = ttt_cli.api.build_model(p)
     y = m.initial_state()
     m.rhs(0.0, y)
     m.evaluate(np.array([0.0, 1.0]), np.repeat(y[:, None], 2, axis=1))
