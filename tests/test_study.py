@@ -176,6 +176,9 @@ def test_sobol_end_to_end_and_refusals(tmp_path, short_workbook):
     store = CaseStore(out / "cases.sqlite")
     records, settings = store.records(), store.get_setting("settings")
     store.close()
+    # each case records its worker's peak memory: a sweep worker stays well under 300 MB (issue 7)
+    rss = [r["peak_rss_mb"] for r in records if r["peak_rss_mb"] is not None]   # None: OS does not say
+    assert len(rss) in (0, len(records)) and max(rss, default=0.0) < 300.0, rss
     idx = sobol_indices(study, records, settings)
     assert set(idx.columns) >= {"metric", "parameter", "S1", "S1_conf", "ST", "ST_conf"}
     tank = idx[idx.metric == "final:fuel_tank_temp_degF"].set_index("parameter")
