@@ -63,7 +63,19 @@ def run_case(params, case_id: int, key: str, overrides: dict, metrics, timeout_s
 
 
 def peak_rss_mb() -> float | None:
-    """This process's peak resident memory so far (MB), or None where the OS does not say."""
+    """This process's peak resident memory so far (MB), or None where the OS does not say.
+
+    Linux: ``VmHWM`` of /proc/self/status, the high-water mark of this process's own address space.
+    (``getrusage``'s ``ru_maxrss`` survives ``exec``, so a loky worker would report at least the RSS
+    its parent had when it was spawned.) Elsewhere ``ru_maxrss``.
+    """
+    try:
+        with open("/proc/self/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0      # kB
+    except (OSError, ValueError, IndexError):
+        pass
     try:
         import resource
     except ImportError:          # Windows
