@@ -56,6 +56,15 @@ def test_required_channels_and_grid(default_result):
     np.testing.assert_allclose(us.thrust_lbf, si.thrust_N / 4.4482216152605)
 
 
+def test_series_by_si_or_us_name(default_result):
+    r = default_result
+    np.testing.assert_array_equal(r.series("lca_supply_temp_K"), r.timeseries["lca_supply_temp_K"].to_numpy())
+    np.testing.assert_allclose(r.series("lca_supply_temp_degF"), (r.series("lca_supply_temp_K") - 273.15) * 1.8 + 32)
+    np.testing.assert_array_equal(r.series("time_s"), r.timeseries_in("us")["time_s"].to_numpy())
+    with pytest.raises(KeyError, match="no channel"):
+        r.series("lca_supply_temp_degC")
+
+
 def test_mission_shape_like_paper(default_result):
     """The paper's Fig. 3/4 shape: two rapid descents with falling Mach near 30 and 70 min, and the
     thrust demand going negative with actual thrust at zero... (idle) near 65 min."""

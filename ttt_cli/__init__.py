@@ -8,6 +8,7 @@ Public API::
     result = ttt_cli.simulate(params)
     result.timeseries                           # pandas DataFrame, SI channels
     result.timeseries_in("us")                  # the same in US customary units
+    result.series("lca_supply_temp_degF")       # one channel (numpy array), SI or US name
     result.metadata                             # version, input hash, solver statistics, wall time
 """
 __version__ = "0.1.0"
