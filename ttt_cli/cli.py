@@ -51,6 +51,16 @@ def _resolve_params_path(params_file: str | None) -> Path:
     return DEFAULT_PARAMS if DEFAULT_PARAMS.exists() else bundled_template()
 
 
+COMPILE_NOTE = ("[dim]first run of this version on this machine: compiling the numerical kernels "
+                "(10-20 s, once; later runs load them)[/]")
+
+
+def _note_if_compiling() -> None:
+    from .core.fastrhs import kernels_cached
+    if kernels_cached() is False:
+        console.print(COMPILE_NOTE)
+
+
 PLUGIN_OPTION = click.option("--plugin", "plugins", multiple=True, type=click.Path(),
                               help="a plugin .py file or folder (repeatable); installed plugins load by themselves")
 
@@ -71,6 +81,7 @@ def run(params_file, out_dir, unit_system, plugins, strict):
     params = load_params(path, plugins=plugins)
     out = Path(out_dir) if out_dir else Path("reports") / f"run-{datetime.now():%Y%m%d-%H%M%S}"
     console.print(f"ttt {__version__}: simulating [bold]{path}[/]")
+    _note_if_compiling()
     with Progress(TextColumn("mission time"), BarColumn(), TextColumn("{task.fields[clock]}"),
                   TimeElapsedColumn(), console=console, transient=False) as bar:
         task = bar.add_task("sim", total=1.0, clock="")
@@ -151,6 +162,8 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
     if plugins:
         study = replace(study, plugins=study.plugins + tuple(plugins))
     out = Path(out_dir) if out_dir else Path("reports") / study.name
+    if backend == "loky":       # a Dask cluster's workers compile (or not) on their own machines
+        _note_if_compiling()
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                   TextColumn("failed: [red]{task.fields[failed]}[/]"), TimeElapsedColumn(),
                   TextColumn("ETA"), TimeRemainingColumn(), console=console) as bar:

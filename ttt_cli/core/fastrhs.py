@@ -258,6 +258,16 @@ def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, 
     tv[_T_WFMAX] = out[2, 1]
 
 
+def kernels_cached() -> bool | None:
+    """True when numba's cache holds compiled code of the whole-aircraft kernel for the current source
+    (a run only loads the kernels), False when the next run compiles them (10-20 s, once per machine
+    and version), None when it cannot tell (numba's cache internals are not public API)."""
+    try:
+        return bool(aircraft_rhs._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - only a hint for the user
+        return None
+
+
 class FusedRHS:
     """``rhs(t, y)`` of an :class:`~ttt_cli.core.system.AircraftModel` through :func:`aircraft_rhs`
     (scalar ``t``, ``y`` (n,) or (n, k)). :meth:`build` returns None unless every model is a built-in
