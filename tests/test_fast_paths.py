@@ -101,7 +101,7 @@ def test_time_vector_kernel_equals_the_python_models_exactly(default_params):
         tv = fused._time_vector(float(t))
         c = m.flight.mission.condition(float(t))
         gamma = flight_path_angle_rad(c.climb_rate_m_s, c.airspeed_m_s)
-        loads = m.subsystems[0]._sums_at(float(t))
+        loads = m.heat_loads._sums_at(float(t))
         lim = engine_limits(c.ambient_temp_K, c.ambient_pressure_Pa, c.mach, design)
         expected = {fr._T_T0: c.ambient_temp_K, fr._T_P0: c.ambient_pressure_Pa, fr._T_M: c.mach,
                     fr._T_Q: dynamic_pressure_Pa(c.ambient_density_kg_m3, c.airspeed_m_s),

@@ -22,7 +22,6 @@ All functions accept floats or numpy arrays (broadcasting); float inputs return 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from typing import NamedTuple
 
 import numpy as np
@@ -35,7 +34,7 @@ from .constants import (
     P_SL_PA,
     T_SL_K,
 )
-from .fastmath import clip
+from .fastmath import _jit, clip
 
 __all__ = [
     "Atmosphere",
@@ -97,6 +96,8 @@ _A_P_BASE = np.array(_P_BASE_PA)
 _A_EXP = np.array(_EXP)
 _A_COEF = np.array(_COEF)
 _A_H_UPPER = np.array(_H_UPPER_M)
+LAYERS = np.array([_A_H_BASE, _A_T_BASE, _A_LAPSE, _A_P_BASE, _A_EXP, _A_COEF, np.append(_A_H_UPPER, np.inf)])
+"""The layer table of :func:`std_atmosphere_scalar`: base H, T, lapse, p, exponent, coefficient, top."""
 
 _GAMMA_R = GAMMA_AIR * R_AIR_1976_J_KG_K
 
@@ -124,21 +125,29 @@ def geometric_altitude_m(geopotential_altitude_m):
     return EARTH_RADIUS_M * geopotential_altitude_m / (EARTH_RADIUS_M - geopotential_altitude_m)
 
 
-def _scalar_std(altitude_m: float) -> tuple[float, float]:
-    """(T_std K, p Pa) for one float geometric altitude, with the math module only."""
-    z = float(altitude_m)
+@_jit
+def std_atmosphere_scalar(z, layers):
+    """(T_std K, p Pa) at one geometric altitude ``z`` (m), compiled so that the solver's kernels can
+    call it; ``layers`` is :data:`LAYERS` (one row per quantity, layer tops ending with +inf)."""
     if z < ALTITUDE_MIN_M:
         z = ALTITUDE_MIN_M
     elif z > ALTITUDE_MAX_M:
         z = ALTITUDE_MAX_M
     h = EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
-    i = bisect_right(_H_UPPER_M, h)
-    dh = h - _H_BASE_M[i]
-    t_b = _T_BASE_K[i]
-    temp = t_b + _LAPSE_K_M[i] * dh
-    e = _EXP[i]
-    arg = _COEF[i] * dh if e == 0.0 else e * math.log(temp / t_b)
-    return temp, _P_BASE_PA[i] * math.exp(arg)
+    i = 0
+    while h >= layers[6, i]:          # bisect_right on the layer tops
+        i += 1
+    dh = h - layers[0, i]
+    t_b = layers[1, i]
+    temp = t_b + layers[2, i] * dh
+    e = layers[4, i]
+    arg = layers[5, i] * dh if e == 0.0 else e * np.log(temp / t_b)
+    return temp, layers[3, i] * np.exp(arg)
+
+
+def _scalar_std(altitude_m: float) -> tuple[float, float]:
+    """(T_std K, p Pa) for one float geometric altitude."""
+    return std_atmosphere_scalar(float(altitude_m), LAYERS)
 
 
 def _array_std(altitude_m, need_pressure: bool = True):

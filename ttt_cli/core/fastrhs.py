@@ -22,18 +22,15 @@ from __future__ import annotations
 import numpy as np
 
 from . import atmosphere as _atm
+from .atmosphere import LAYERS, std_atmosphere_scalar
 from . import fastmath as _fm
-from .constants import EARTH_RADIUS_M, G0_M_S2
+from .constants import G0_M_S2
 from .fastmath import (_cycle_col, _hx_col, _ipp_col, _jit, _map_pump_col, _max_c, _min_c, _ssff_col, f_cp,
                        f_enthalpy, f_temp_from_enthalpy, pi_scalar)
 
 _G0 = G0_M_S2
-_RE = EARTH_RADIUS_M
 _R76 = _atm.R_AIR_1976_J_KG_K
 _GR76 = _atm._GAMMA_R
-# atmosphere layer table, one row per quantity (the last column of the upper bounds is +inf)
-_ATM = np.array([_atm._A_H_BASE, _atm._A_T_BASE, _atm._A_LAPSE, _atm._A_P_BASE, _atm._A_EXP, _atm._A_COEF,
-                 np.append(_atm._A_H_UPPER, np.inf)])
 # engine-limit constants of a TurbofanDesign
 (_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX, _E_MAXNC, _E_MAXN) = range(6)
 
@@ -176,25 +173,6 @@ def aircraft_rhs(Y, tv, sp, off, hxn, hxg, packs, d, pm,
 
 
 @_jit
-def _std_atmosphere(z, atm):
-    """``atmosphere._scalar_std``: (T_std K, p Pa) at geometric altitude z (m), same operations."""
-    if z < _atm.ALTITUDE_MIN_M:
-        z = _atm.ALTITUDE_MIN_M
-    elif z > _atm.ALTITUDE_MAX_M:
-        z = _atm.ALTITUDE_MAX_M
-    h = _RE * z / (_RE + z)
-    i = 0
-    while h >= atm[6, i]:          # bisect_right on the layer tops
-        i += 1
-    dh = h - atm[0, i]
-    t_b = atm[1, i]
-    temp = t_b + atm[2, i] * dh
-    e = atm[4, i]
-    arg = atm[5, i] * dh if e == 0.0 else e * np.log(temp / t_b)
-    return temp, atm[3, i] * np.exp(arg)
-
-
-@_jit
 def _pchip(x, c, t):
     """``mission.PiecewiseCubic`` at a scalar time: (value, slope; slope 0 outside the span)."""
     n = x.shape[0]
@@ -218,12 +196,12 @@ def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, 
     limits at idle and maximum speed (``engine_limits`` without bleed or offtake)."""
     h, dh = _pchip(mx, alt_c, t)
     m, dm = _pchip(mx, mach_c, t)
-    temp, p = _std_atmosphere(h, atm)
+    temp, p = std_atmosphere_scalar(h, atm)
     temp += temp_offset
     rho = p / (_R76 * temp)
     a = np.sqrt(_GR76 * temp)
-    a_up = np.sqrt(_GR76 * (_std_atmosphere(h + 1.0, atm)[0] + temp_offset))
-    a_dn = np.sqrt(_GR76 * (_std_atmosphere(h - 1.0, atm)[0] + temp_offset))
+    a_up = np.sqrt(_GR76 * (std_atmosphere_scalar(h + 1.0, atm)[0] + temp_offset))
+    a_dn = np.sqrt(_GR76 * (std_atmosphere_scalar(h - 1.0, atm)[0] + temp_offset))
     dadh = 0.5 * (a_up - a_dn)
     v = m * a
     dv = dm * a + m * dadh * dh
@@ -279,7 +257,7 @@ class FusedRHS:
         self._tkey = None
         self._tv = None
         self._tvec = np.empty(N_TIME)
-        mission, loads = model.flight.mission, model.subsystems[0].loads
+        mission, loads = model.flight.mission, model.heat_loads.loads
         d = model.propulsion.model.design
         sink = {"pao": 0, "fuel": 1, "air": 2}
         e = np.empty(6)
@@ -288,7 +266,7 @@ class FusedRHS:
         e[_E_MAXNC] = d.max_corrected_speed ** (1.0 / d.lp_speed_exponent)
         e[_E_MAXN] = d.max_physical_speed
         self._time_args = (
-            mission.time_s, mission._mach.c, mission._alt.c, mission.temp_offset_K, _ATM,
+            mission.time_s, mission._mach.c, mission._alt.c, mission.temp_offset_K, LAYERS,
             np.concatenate([np.asarray(ld[3], float) for ld in loads] + [np.empty(0)]),
             np.concatenate([np.asarray(ld[4], float) for ld in loads] + [np.empty(0)]),
             np.cumsum([0] + [len(ld[3]) for ld in loads]).astype(np.int64),

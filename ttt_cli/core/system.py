@@ -194,7 +194,8 @@ class AircraftModel:
         self.hx_blocks = tuple(HeatExchangerBlock(name, factory.build(params, f"hx.{name}"), init[name],
                                                   counts.get(name, 1)) for name in HX_NAMES)
         # derivative phase in causal order; publish phase runs in reverse (exchanger outlets first)
-        self.subsystems: tuple[Subsystem, ...] = ((HeatLoads(params), self.flight, self.propulsion, self.fuel,
+        self.heat_loads = HeatLoads(params)
+        self.subsystems: tuple[Subsystem, ...] = ((self.heat_loads, self.flight, self.propulsion, self.fuel,
                                                    self.oil, self.pao, self.ipp) + self.hx_blocks
                                                   + (EnergyLedger(self.hx_blocks),))
         self.channels: tuple[Channel, ...] = CORE_CHANNELS + TMS_CHANNELS + hx_channels(HX_NAMES)
