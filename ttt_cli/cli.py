@@ -85,9 +85,13 @@ def run(params_file, out_dir, unit_system, plugins, strict):
     with Progress(TextColumn("mission time"), BarColumn(), TextColumn("{task.fields[clock]}"),
                   TimeElapsedColumn(), console=console, transient=False) as bar:
         task = bar.add_task("sim", total=1.0, clock="")
+        shown = [-1.0]
 
         def progress(t_s, t_end_s):
-            bar.update(task, completed=t_s / t_end_s, clock=f"{t_s / 60:6.1f} / {t_end_s / 60:.1f} min")
+            # every 0.5 % of the mission: updating the bar at each of ~1,300 solver steps cost 0.2 s
+            if t_s - shown[0] >= 0.005 * t_end_s or t_s >= t_end_s:
+                shown[0] = t_s
+                bar.update(task, completed=t_s / t_end_s, clock=f"{t_s / 60:6.1f} / {t_end_s / 60:.1f} min")
 
         result = simulate(params, progress)
     from .report import limits_table, verdict, write_run_outputs
@@ -118,7 +122,7 @@ def report(run_dir, out_dir):
 
 
 def _print_summary(result, unit_system: str) -> None:
-    from .report.tables import run_summary
+    from .report.run_report import run_summary
     t = Table(title="run summary", show_header=True, header_style="bold")
     t.add_column("quantity")
     t.add_column("value", justify="right")

@@ -254,7 +254,10 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
         rows.append(("wall time", float(meta["wall_time_s"]), "s"))
     stats = meta.get("solver") or {}
     if stats:
-        rows.append(("solver steps", stats.get("n_steps"), stats.get("method", "")))
+        rows += [("solver", stats.get("method", ""), ""), ("solver steps", stats.get("n_steps"), ""),
+                 ("solver RHS evaluations", stats.get("n_rhs_evals"), ""),
+                 ("solver Jacobians", stats.get("n_jac_evals"), ""),
+                 ("states", stats.get("n_states"), "")]
     for key, label in (("ttt_version", "ttt version"), ("input_file", "input file"),
                        ("input_file_sha256", "input file SHA-256"), ("params_sha256", "parameters SHA-256")):
         if meta.get(key) is not None:
@@ -265,6 +268,22 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
                                           else str(p) for p in plugins), ""))
     rows.append(("unit system", "US customary" if unit_system == "us" else "SI", ""))
     return rows
+
+
+# what the terminal shows of summary_rows, and how (the rest is in summary.xlsx)
+_TERMINAL_SUMMARY = {"mission duration": "{:.1f}", "fuel at start": "{:,.0f}", "fuel at end": "{:,.0f}",
+                     "fuel used": "{:,.0f}", "peak thrust (all engines)": "{:,.0f}", "solver": "{}", "solver steps": "{:d}",
+                     "solver RHS evaluations": "{:d}", "solver Jacobians": "{:d}", "wall time": "{:.2f}"}
+
+
+def run_summary(result: Result, unit_system: str = "us") -> list[tuple[str, str]]:
+    """The headline numbers of :func:`summary_rows` that the terminal shows, as (label, text) rows."""
+    out = []
+    for quantity, value, unit in summary_rows(result, unit_system):
+        fmt = _TERMINAL_SUMMARY.get(quantity)
+        if fmt is not None and value is not None:
+            out.append((quantity, f"{fmt.format(value)} {unit}".rstrip()))
+    return out
 
 
 def extremes_rows(result: Result, unit_system: str = "us") -> list[list[Any]]:
