@@ -2,6 +2,8 @@
 
     python benchmarks/mission_benchmark.py               # table
     python benchmarks/mission_benchmark.py --breakdown   # plus time per subsystem in one RHS call
+    python benchmarks/mission_benchmark.py --params my.xlsx --plugin my_models.py --no-cold --breakdown
+                                                         # your own aircraft and plugin models
 
 Rows:
 - cold process: a fresh interpreter with an empty numba cache (``NUMBA_CACHE_DIR`` set to a new
@@ -26,12 +28,14 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 _CHILD = r"""
-import json, time
+import json, sys, time
 t0 = time.perf_counter()
 import ttt_cli
-p = ttt_cli.load_params()
+args = json.loads(sys.argv[1])
+p = ttt_cli.load_params(args["params"], plugins=args["plugins"])
 t1 = time.perf_counter()
 r = ttt_cli.simulate(p)
 t2 = time.perf_counter()
@@ -41,10 +45,11 @@ print(json.dumps({"total": t2 - t0, "simulate": t2 - t1, "solver": r.metadata["s
 """
 
 
-def _child(cache_dir: str | None) -> dict:
+def _child(cache_dir: str | None, params: str | None, plugins: list[str]) -> dict:
     """One fresh interpreter; ``cache_dir`` None = the package's own kernel cache."""
     env = dict(os.environ) if cache_dir is None else dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
-    out = subprocess.run([sys.executable, "-c", _CHILD], env=env, capture_output=True, text=True, check=True)
+    out = subprocess.run([sys.executable, "-c", _CHILD, json.dumps({"params": params, "plugins": plugins})],
+                         env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -86,20 +91,23 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--breakdown", action="store_true", help="time per subsystem in one RHS call")
     ap.add_argument("--no-cold", action="store_true", help="skip the cold (compiling) process")
+    ap.add_argument("--params", default=None, help="a parameter workbook (default: the bundled aircraft)")
+    ap.add_argument("--plugin", action="append", default=[], help="a plugin file the workbook's models need")
     args = ap.parse_args(argv)
+    plugins = [str(Path(x).resolve()) for x in args.plugin]
 
     import numpy as np
     rows = []
     with tempfile.TemporaryDirectory(prefix="ttt-numba-") as cache:
         if not args.no_cold:
-            rows.append(("cold process (compiles kernels)", _child(cache)))
+            rows.append(("cold process (compiles kernels)", _child(cache, args.params, plugins)))
         # after a cold row, its fresh cache; else the package's (compiled by any earlier run)
-        rows.append(("warm process (kernel cache)", _child(None if args.no_cold else cache)))
+        rows.append(("warm process (kernel cache)", _child(None if args.no_cold else cache, args.params, plugins)))
 
     import ttt_cli
     from ttt_cli.core import fastrhs
     from ttt_cli.api import build_model
-    p = ttt_cli.load_params()
+    p = ttt_cli.load_params(args.params, plugins=plugins)
     ttt_cli.simulate(p)
 
     def timed(n):
@@ -156,7 +164,8 @@ def main(argv=None) -> None:
     y = Y[:, -1].copy()
     c1 = _rhs_cost(model, float(ts[i]), y, 1)
     c9 = _rhs_cost(model, float(ts[i]), y, 9)
-    print(f"one RHS call at t = {ts[i]:.0f} s (fused kernel, what the solver calls): k=1 {c1 * 1e6:.0f} us, "
+    path = "fused kernel" if model._fused else "generic path: a model is not a built-in"
+    print(f"one RHS call at t = {ts[i]:.0f} s ({path}; what the solver calls): k=1 {c1 * 1e6:.0f} us, "
           f"k=9 {c9 * 1e6:.0f} us")
 
     class _Generic:  # the subsystem-by-subsystem path (plugin models, output sampling)
