@@ -44,10 +44,15 @@ def compute_R(order, factor):
     return np.cumprod(M, axis=0)
 
 
+_U = {}   # compute_R(order, 1) by order: constant, computed once
+
+
 def change_D(D, order, factor):
     """Change the differences array in place when the step size changes."""
     R = compute_R(order, factor)
-    U = compute_R(order, 1)
+    U = _U.get(order)
+    if U is None:
+        U = _U[order] = compute_R(order, 1)
     RU = R.dot(U)
     D[:order + 1] = np.dot(RU.T, D[:order + 1])
 
@@ -112,19 +117,12 @@ class BDF:
         self.y = y0
         self.t_bound = t_bound
 
-        def fun_vectorized(t, y):
-            return np.asarray(fun(t, y), dtype=float)
-
-        def fun_single(t, y):
-            return fun_vectorized(t, y[:, None]).ravel()
-
         def fun_counted(t, y):
+            # scipy's fun_single(fun_vectorized(...)) in one frame: ~5,000 calls a mission
             self.nfev += 1
-            return fun_single(t, y)
+            return np.asarray(fun(t, y[:, None]), dtype=float).ravel()
 
         self.fun = fun_counted
-        self.fun_single = fun_single
-        self.fun_vectorized = fun_vectorized
         self.direction = np.sign(t_bound - t0) if t_bound != t0 else 1
         self.n = self.y.size
         self.status = "running"
