@@ -100,6 +100,7 @@ def test_grid_end_to_end_then_resume(tmp_path, short_workbook):
     r = subprocess.run([sys.executable, "-m", "ttt_cli.cli", "sweep", str(p), "--out", str(out)],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
+    assert "4 run now" in r.stdout and "cases/min on 2 workers" in r.stdout
     df = pd.read_csv(out / "cases.csv")
     assert len(df) == 4 and (df.status == "ok").all()
     assert {"fuel.initial_mass", "pao.reservoir_mass", "max:lca_supply_temp_degF", "passed"} <= set(df.columns)
@@ -112,7 +113,7 @@ def test_grid_end_to_end_then_resume(tmp_path, short_workbook):
     r2 = subprocess.run([sys.executable, "-m", "ttt_cli.cli", "sweep", str(p), "--out", str(out)],
                         capture_output=True, text=True, timeout=600)
     assert r2.returncode == 0 and "resuming: 4 of 4 cases already stored" in r2.stdout
-    assert "0 run now" in r2.stdout
+    assert "0 run now" in r2.stdout and "cases/min" not in r2.stdout
 
 
 def test_interrupted_sweep_resumes_each_case_once(tmp_path, short_workbook):

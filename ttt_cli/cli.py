@@ -185,8 +185,11 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         outcome = run_study(study, out, workers=workers, backend=backend, scheduler=scheduler, restart=restart,
                             retry_failed=retry_failed, fail_fast=fail_fast, progress=progress)
     files, notes = write_study_outputs(study, out)
+    n_workers = workers or study.workers
+    where = "the Dask cluster" if backend == "dask" else f"{n_workers} worker{'s' if n_workers > 1 else ''}"
+    rate = f" ({outcome.ran / outcome.wall_s * 60:.0f} cases/min on {where})" if outcome.ran and outcome.wall_s > 0 else ""
     console.print(f"{outcome.total} cases: {outcome.ran} run now, {outcome.skipped} reused, "
-                  f"{outcome.failed} failed; {outcome.wall_s:.1f} s wall")
+                  f"{outcome.failed} failed; {outcome.wall_s:.1f} s wall{rate}")
     for n in notes:
         console.print(f"[yellow]{n}[/]")
     for f in outcome.failures[:10]:
