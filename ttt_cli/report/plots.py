@@ -13,6 +13,7 @@ processes, and no display needed.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -417,46 +418,24 @@ def draw_limits_status(ax, data: PlotData, fontsize: float = 10) -> None:
 
 # --- one PNG per figure ---------------------------------------------------------------------------------
 
-def _single(draw: Callable, data: PlotData, path: Path) -> Path:
+def plot_single(draw: Callable, data: PlotData, path: Path) -> Path:
+    """One panel drawer (``draw(ax, data)``) as a figure of its own, saved to ``path``."""
     fig = _new_figure()
     ax = fig.add_subplot()
     draw(ax, data)
     return _save(fig, path)
 
 
-def plot_mission(data: PlotData, path) -> Path:
-    """Fig. 3: altitude (left) and Mach (right) vs mission time."""
-    return _single(draw_mission, data, path)
-
-
-def plot_thrust(data: PlotData, path) -> Path:
-    """Fig. 4: actual vs demanded thrust with zero line and demand < 0 shaded."""
-    return _single(draw_thrust, data, path)
-
-
-def plot_ipp_speed(data: PlotData, path) -> Path:
-    """Fig. 5: IPP speed actual vs demand."""
-    return _single(draw_ipp_speed, data, path)
-
-
-def plot_ipp_valve(data: PlotData, path) -> Path:
-    """Fig. 6: IPP valve position and power-turbine flow actual vs demand."""
-    return _single(draw_ipp_valve, data, path)
-
-
-def plot_lca(data: PlotData, path) -> Path:
-    """Fig. 7: LCA supply temperature with set point, limit and violations."""
-    return _single(draw_lca, data, path)
-
-
-def plot_ftms_bypass(data: PlotData, path) -> Path:
-    """Fig. 8: FTMS bypass valve with saturated-closed intervals."""
-    return _single(draw_ftms_bypass, data, path)
-
-
-def plot_fuel(data: PlotData, path) -> Path:
-    """Fig. 9: fuel mass and temperatures with limits."""
-    return _single(draw_fuel, data, path)
+#: the paper's Figures 3-9: file name → panel drawer (own PNGs and the dashboard, in this order)
+PAPER_FIGURES: dict[str, Callable] = {
+    "fig3_mission.png": draw_mission,
+    "fig4_thrust.png": draw_thrust,
+    "fig5_ipp_speed.png": draw_ipp_speed,
+    "fig6_ipp_valve.png": draw_ipp_valve,
+    "fig7_lca_temp.png": draw_lca,
+    "fig8_ftms_bypass.png": draw_ftms_bypass,
+    "fig9_fuel.png": draw_fuel,
+}
 
 
 #: channels whose limits the paper figures already show
@@ -474,8 +453,7 @@ def extra_limited_channels(data: PlotData) -> list[str]:
 
 def plot_dashboard(data: PlotData, path) -> Path:
     """One page: Figures 3-9, every other limited channel with its limits, and the limits status."""
-    panels: list[Callable] = [draw_mission, draw_thrust, draw_ipp_speed, draw_ipp_valve,
-                              draw_lca, draw_ftms_bypass, draw_fuel]
+    panels: list[Callable] = list(PAPER_FIGURES.values())
     panels += [lambda ax, d, compact, b=b: draw_limited_channel(ax, d, b, compact)
                for b in extra_limited_channels(data)]
     ncols = 4
@@ -499,13 +477,7 @@ def plot_dashboard(data: PlotData, path) -> Path:
 
 #: file name → figure function, in the order they are written
 FIGURES: dict[str, Callable[[PlotData, Path], Path]] = {
-    "fig3_mission.png": plot_mission,
-    "fig4_thrust.png": plot_thrust,
-    "fig5_ipp_speed.png": plot_ipp_speed,
-    "fig6_ipp_valve.png": plot_ipp_valve,
-    "fig7_lca_temp.png": plot_lca,
-    "fig8_ftms_bypass.png": plot_ftms_bypass,
-    "fig9_fuel.png": plot_fuel,
+    **{name: partial(plot_single, draw) for name, draw in PAPER_FIGURES.items()},
     "dashboard.png": plot_dashboard,
 }
 
