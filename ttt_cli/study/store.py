@@ -10,18 +10,17 @@ import sqlite3
 import time
 from pathlib import Path
 
-SCHEMA = """
+# The cases table, column by column. A store written by an older version lacks the columns added
+# since (nullable ones only, at the end); they are added when it is opened.
+CASE_COLUMNS = (("key", "TEXT PRIMARY KEY"), ("case_id", "INTEGER NOT NULL"), ("status", "TEXT NOT NULL"),
+                ("overrides", "TEXT NOT NULL"), ("metrics", "TEXT"), ("limits", "TEXT"), ("error", "TEXT"),
+                ("traceback", "TEXT"), ("wall_s", "REAL"), ("finished_at", "REAL"), ("peak_rss_mb", "REAL"))
+_NAMES = tuple(name for name, _ in CASE_COLUMNS)
+SCHEMA = f"""
 CREATE TABLE IF NOT EXISTS study (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS cases (
-    key TEXT PRIMARY KEY, case_id INTEGER NOT NULL, status TEXT NOT NULL, overrides TEXT NOT NULL,
-    metrics TEXT, limits TEXT, error TEXT, traceback TEXT, wall_s REAL, finished_at REAL,
-    peak_rss_mb REAL
-);
+CREATE TABLE IF NOT EXISTS cases ({", ".join(f"{n} {t}" for n, t in CASE_COLUMNS)});
 """
-# columns added after the first release: (name, SQL type), added to older stores when opened
-_ADDED_COLUMNS = (("peak_rss_mb", "REAL"),)
-_COLUMNS = ("key", "case_id", "status", "overrides", "metrics", "limits", "error", "traceback", "wall_s",
-            "finished_at", "peak_rss_mb")
+_JSON = ("overrides", "metrics", "limits")     # stored as JSON text; overrides with sorted keys
 
 
 class CaseStore:
@@ -31,7 +30,7 @@ class CaseStore:
         self.db = sqlite3.connect(self.path)
         self.db.executescript(SCHEMA)
         have = {row[1] for row in self.db.execute("PRAGMA table_info(cases)")}
-        for name, sql_type in _ADDED_COLUMNS:
+        for name, sql_type in CASE_COLUMNS:
             if name not in have:
                 self.db.execute(f"ALTER TABLE cases ADD COLUMN {name} {sql_type}")
         self.db.commit()
@@ -52,19 +51,18 @@ class CaseStore:
 
     def put(self, rec: dict) -> None:
         """Store one finished case (ok or failed) and commit at once."""
-        self.db.execute(
-            f"INSERT OR REPLACE INTO cases ({', '.join(_COLUMNS)}) VALUES ({', '.join('?' * len(_COLUMNS))})",
-            (rec["key"], rec["case_id"], rec["status"], json.dumps(rec["overrides"], sort_keys=True),
-             json.dumps(rec.get("metrics")), json.dumps(rec.get("limits")), rec.get("error"),
-             rec.get("traceback"), rec.get("wall_s"), time.time(), rec.get("peak_rss_mb")))
+        row = dict(rec, finished_at=time.time())
+        values = [json.dumps(row.get(n), sort_keys=n == "overrides") if n in _JSON else row.get(n) for n in _NAMES]
+        self.db.execute(f"INSERT OR REPLACE INTO cases ({', '.join(_NAMES)}) VALUES ({', '.join('?' * len(_NAMES))})",
+                        values)
         self.db.commit()
 
     def records(self) -> list[dict]:
-        cur = self.db.execute("SELECT key, case_id, status, overrides, metrics, limits, error, traceback, wall_s, "
-                              "peak_rss_mb FROM cases ORDER BY case_id")
+        names = [n for n in _NAMES if n != "finished_at"]
         out = []
-        for key, cid, status, ov, me, li, err, tb, wall, rss in cur:
-            out.append({"key": key, "case_id": cid, "status": status, "overrides": json.loads(ov),
-                        "metrics": json.loads(me) if me else None, "limits": json.loads(li) if li else None,
-                        "error": err, "traceback": tb, "wall_s": wall, "peak_rss_mb": rss})
+        for row in self.db.execute(f"SELECT {', '.join(names)} FROM cases ORDER BY case_id"):
+            rec = dict(zip(names, row))
+            for n in _JSON:
+                rec[n] = json.loads(rec[n]) if rec[n] else None
+            out.append(rec)
         return out
