@@ -256,7 +256,6 @@ class FusedRHS:
         self._args = args
         self._tkey = None
         self._tv = None
-        self._tvec = np.empty(N_TIME)
         mission, loads = model.flight.mission, model.heat_loads.loads
         d = model.propulsion.model.design
         sink = {"pao": 0, "fuel": 1, "air": 2}
@@ -344,13 +343,13 @@ class FusedRHS:
         return cls(model, args)
 
     def _time_vector(self, t: float) -> np.ndarray:
-        tv = self._tvec
+        tv = np.empty(N_TIME)
         time_vector(t, *self._time_args, tv)
         # the flight-path angle's trigonometry through numpy, as vehicle.vehicle_forces: numba's libm
         # sin differs from numpy's in the last bit at some angles, and the paths are to agree exactly
         gamma = np.arcsin(tv[_T_SING])
         tv[_T_SING], tv[_T_COSG] = np.sin(gamma), np.cos(gamma)
-        return tv.copy()
+        return tv
 
     def __call__(self, t, y):
         key = float(t)
