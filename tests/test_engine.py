@@ -193,6 +193,23 @@ def test_fuel_flow_and_slope_match_cycle_and_central_difference():
     assert np.all(slope > 0.0)
 
 
+@pytest.mark.parametrize("mixed", [True, False])
+def test_compiled_cycle_equals_its_numpy_reference(mixed):
+    """engine._cycle (compiled kernel) and steady_fuel_flow_and_slope against the numpy references
+    they were written from, over the flight grid and idle-to-max speeds, with bleed and offtake."""
+    design = replace(DESIGN, mixed_exhaust=mixed)
+    n, _ = _speed_sweep(7)
+    T, p, M = T0[..., None], P0[..., None], MACH[..., None]
+    w2c = design.design_corrected_airflow_kg_s
+    fast = eng._cycle(n, T, p, M, design, w2c, 0.5, 150e3)
+    ref = eng._cycle_numpy(n, T, p, M, design, w2c, 0.5, 150e3)
+    for name in eng.EngineState._fields:
+        np.testing.assert_allclose(getattr(fast, name), getattr(ref, name), rtol=1e-12, atol=0.0, err_msg=name)
+    for a, b in zip(eng.steady_fuel_flow_and_slope(n, T, p, M, design, bleed_kg_s=0.5),
+                    eng._steady_fuel_flow_and_slope_numpy(n, T, p, M, design, bleed_kg_s=0.5)):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=0.0)
+
+
 def test_bearing_station_temperatures():
     n, s = _speed_sweep(5)
     assert np.array_equal(s.fan_bearing_K, s.Tt13_K)
