@@ -33,13 +33,3 @@ MINUTE_S = 60.0
 RPM_RAD_S = 2.0 * 3.141592653589793 / 60.0
 KNOT_M_S = 1852.0 / 3600.0
 US_GAL_M3 = 3.785411784e-3
-
-
-def degF_to_K(temp_degF):
-    """Absolute temperature in °F to kelvin (works on scalars and numpy arrays)."""
-    return (temp_degF + DEG_F_OFFSET_R) * DEG_R_K
-
-
-def K_to_degF(temp_K):
-    """Absolute temperature in kelvin to °F (works on scalars and numpy arrays)."""
-    return temp_K / DEG_R_K - DEG_F_OFFSET_R

@@ -9,7 +9,6 @@ from __future__ import annotations
 from .schema import ColumnSpec, ParamSpec, Schema, TableSpec
 
 P = ParamSpec
-JUDGEMENT = "engineering judgement"
 
 GENERAL = (
     P("general.output_step", 1.0, "s", "time step of the output time series (mission time)",

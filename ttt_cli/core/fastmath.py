@@ -166,11 +166,6 @@ def cp_1d(pk, temp):
 
 
 @_jit
-def cp_scalar(pk, temp):
-    return f_cp(pk, temp)
-
-
-@_jit
 def density_1d(pk, temp, p):
     """Density; ``p`` has length 1 (broadcast) or the length of ``temp``."""
     out = np.empty(temp.shape[0])

@@ -252,7 +252,6 @@ class FusedRHS:
     the kernel reproduces exactly."""
 
     def __init__(self, model, args):
-        self._model = model
         self._args = args
         self._tkey = None
         self._tv = None

@@ -140,6 +140,3 @@ class Schema:
                 order.append(p.sheet)
         return tuple(order) + tuple(t.sheet for t in self.tables)
 
-    def extended(self, extra: tuple[ParamSpec, ...]) -> "Schema":
-        """A schema with extra parameters (e.g. those a plugin model declares)."""
-        return Schema(self.params + tuple(extra), self.tables)

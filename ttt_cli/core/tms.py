@@ -33,10 +33,6 @@ from .turbomachinery import (compressor, orifice_flow_kg_s, plenum_pressure_rate
 BEARINGS = ("fan", "compressor", "hpt", "lpt")
 
 
-def _bcast(v, like):
-    return np.broadcast_to(v, np.shape(like))
-
-
 class HeatLoads(Subsystem):
     """REPS and HPEAS heat loads as tables of mission time, summed per sink and per system."""
 

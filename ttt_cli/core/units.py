@@ -114,10 +114,6 @@ class Unit:
     dims: Dims = DIMENSIONLESS
     expr: str = field(default="", compare=False)
 
-    @property
-    def is_dimensionless(self) -> bool:
-        return self.dims == DIMENSIONLESS
-
 
 # --- symbol table: symbol -> (factor to SI, offset K, dims) ------------------------------------
 _M, _L, _T, _TH, _N = ((1, 0, 0, 0, 0), (0, 1, 0, 0, 0), (0, 0, 1, 0, 0),
