@@ -52,7 +52,6 @@ from .constants import (
     T_SL_K,
 )
 from . import fastmath as _fm
-from .fastmath import clip
 
 __all__ = [
     "TurbofanDesign",
@@ -179,6 +178,16 @@ class TurbofanDesign:
             self.turbine_polytropic_efficiency, self.burner_pressure_ratio, 1.0 if self.mixed_exhaust else 0.0,
             self.mixer_pressure_ratio, self.nozzle_velocity_coefficient, self.hpt_bearing_gap_fraction,
             self.lpt_bearing_gap_fraction], dtype=np.float64)
+
+    @cached_property
+    def _limit_params(self) -> np.ndarray:
+        """The spool-speed limits as the float vector :func:`~ttt_cli.core.fastmath.spool_limits` reads."""
+        e = np.empty(6)
+        e[_fm._E_IDLE], e[_fm._E_FIDLE], e[_fm._E_FIMACH] = self.idle_speed, self.flight_idle_speed, self.flight_idle_mach
+        e[_fm._E_TT4MAX] = self.tt4_max_K
+        e[_fm._E_MAXNC] = self.max_corrected_speed ** (1.0 / self.lp_speed_exponent)   # fan limit as N/sqrt(theta2)
+        e[_fm._E_MAXN] = self.max_physical_speed
+        return e
 
     @cached_property
     def design_airflow_kg_s(self) -> float:
@@ -424,33 +433,31 @@ def turbofan_state(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesi
                   bleed_kg_s, power_offtake_W)
 
 
+def _spool_limits(T0_K, p0_Pa, M0, design: TurbofanDesign):
+    shape, (t0, _, m0) = _fm.as_columns(T0_K, p0_Pa, M0)
+    v = _fm.spool_limits(t0, m0, design._kernel_params, design._limit_params)
+    return v[0].reshape(shape), v[1].reshape(shape)
+
+
 def idle_spool_speed(T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign()):
     """Idle physical spool speed fraction, scheduled on flight Mach number.
 
     Ground idle (``idle_speed``) at M = 0, falling linearly to ``flight_idle_speed`` at
     ``flight_idle_mach`` and above: ram pressure keeps the jet working at a lower speed, and a
     FADEC lowers idle in flight so that idle net thrust is about zero in a descent (the paper
-    saturates engine thrust at 0 lbf).
+    saturates engine thrust at 0 lbf). Evaluated by :func:`~ttt_cli.core.fastmath.spool_limits`.
     """
-    frac = clip(np.asarray(M0, dtype=float) / design.flight_idle_mach, 0.0, 1.0)
-    idle = design.idle_speed - (design.idle_speed - design.flight_idle_speed) * frac
-    shape = np.broadcast_shapes(np.shape(T0_K), np.shape(p0_Pa), np.shape(M0))
-    return np.broadcast_to(idle, shape) * 1.0
+    return _spool_limits(T0_K, p0_Pa, M0, design)[0] * 1.0   # 0-d input: a numpy float, as before
 
 
 def max_spool_speed(T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign()):
     """Highest physical speed allowed at the flight condition, in closed form.
 
     ``min(N_max, NLc_max**(1/k) sqrt(theta2), N at which Tt4 = Tt4_max)``, the last from the
-    operating line ``Tt4 = Tt2 (Tt4/Tt2)_d Nc**b``; never below idle.
+    operating line ``Tt4 = Tt2 (Tt4/Tt2)_d Nc**b``; never below idle. Evaluated by
+    :func:`~ttt_cli.core.fastmath.spool_limits` (the solver's time kernel uses the same code).
     """
-    d = design
-    Tt2, _, _, sqrt_theta2, _ = _flight(T0_K, p0_Pa, M0, d)
-    nc_tt4 = (d.tt4_max_K / (Tt2 * d.tt4_tt2_design)) ** (1.0 / d.tt4_speed_exponent)
-    nc_fan = d.max_corrected_speed ** (1.0 / d.lp_speed_exponent)
-    n = np.minimum(d.max_physical_speed, np.minimum(nc_fan, nc_tt4) * sqrt_theta2)
-    n = np.maximum(n, idle_spool_speed(T0_K, p0_Pa, M0, d))
-    return np.broadcast_to(n, np.broadcast_shapes(n.shape, np.shape(p0_Pa))).copy()
+    return _spool_limits(T0_K, p0_Pa, M0, design)[1]
 
 
 def steady_fuel_flow_and_slope(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign(),

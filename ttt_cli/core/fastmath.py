@@ -465,6 +465,34 @@ def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
     out[24, c] = Tt13 + d[_D_XL] * (Tt5 - Tt13)
 
 
+# spool-limit vector layout (see engine.TurbofanDesign._limit_params)
+(_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX, _E_MAXNC, _E_MAXN) = range(6)
+
+
+@_inline
+def _spool_limits_col(t0, m0, d, e):
+    """(idle, max) physical spool speed at ambient temperature t0 and Mach m0, the equations of
+    ``engine.idle_spool_speed`` / ``engine.max_spool_speed``; NaN propagates."""
+    frac = _min_c(_max_c(m0 / e[_E_FIMACH], 0.0), 1.0)
+    n_idle = e[_E_IDLE] - (e[_E_IDLE] - e[_E_FIDLE]) * frac
+    tt2 = t0 * (1.0 + 0.5 * (d[_D_G] - 1.0) * m0 * m0)
+    nc_tt4 = (e[_E_TT4MAX] / (tt2 * d[_D_TT4R])) ** (1.0 / d[_D_B])
+    n_max = _min_c(_min_c(nc_tt4, e[_E_MAXNC]) * np.sqrt(tt2 / d[_D_TSL]), e[_E_MAXN])
+    return n_idle, _max_c(n_max, n_idle)
+
+
+@_jit
+def spool_limits(T0, M0, d, e):
+    """:func:`_spool_limits_col` on 1-D inputs (length 1 or K): returns (2, K), idle then max."""
+    K = max(T0.shape[0], M0.shape[0])
+    sT = 1 if T0.shape[0] > 1 else 0
+    sM = 1 if M0.shape[0] > 1 else 0
+    out = np.empty((2, K))
+    for c in range(K):
+        out[0, c], out[1, c] = _spool_limits_col(T0[c * sT], M0[c * sM], d, e)
+    return out
+
+
 @_jit
 def turbofan_cycle(N, T0, p0, M0, w2c, bleed, power, d):
     """``engine._cycle`` on 1-D inputs (length 1 or K): returns (25, K) in EngineState field order."""

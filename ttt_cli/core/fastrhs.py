@@ -31,8 +31,6 @@ from .fastmath import (_cycle_col, _hx_col, _ipp_col, _jit, _map_pump_col, _max_
 _G0 = G0_M_S2
 _R76 = _atm.R_AIR_1976_J_KG_K
 _GR76 = _atm._GAMMA_R
-# engine-limit constants of a TurbofanDesign
-(_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX, _E_MAXNC, _E_MAXN) = range(6)
 
 # time vector (one per distinct solver time)
 (_T_T0, _T_P0, _T_M, _T_Q, _T_SING, _T_COSG, _T_ACC, _T_QPAO, _T_QFUEL, _T_QAIR, _T_NIDLE, _T_NMAX, _T_FIDLE,
@@ -217,14 +215,7 @@ def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, 
     tv[_T_QPAO] = q3[0]
     tv[_T_QFUEL] = q3[1]
     tv[_T_QAIR] = q3[2]
-    # engine limits: idle scheduled on Mach; max = min(physical, corrected-fan, Tt4) speed, >= idle
-    frac = min(max(m / e[_E_FIMACH], 0.0), 1.0)
-    n_idle = e[_E_IDLE] - (e[_E_IDLE] - e[_E_FIDLE]) * frac
-    g = d[_fm._D_G]
-    tt2 = temp * (1.0 + 0.5 * (g - 1.0) * m * m)
-    nc_tt4 = (e[_E_TT4MAX] / (tt2 * d[_fm._D_TT4R])) ** (1.0 / d[_fm._D_B])
-    n_max = min(e[_E_MAXN], min(e[_E_MAXNC], nc_tt4) * np.sqrt(tt2 / d[_fm._D_TSL]))
-    n_max = max(n_max, n_idle)
+    n_idle, n_max = _fm._spool_limits_col(temp, m, d, e)   # engine.idle_spool_speed / max_spool_speed
     out = np.empty((_fm.N_ENGINE_OUT, 2))
     _cycle_col(n_idle, temp, p, m, w2c, 0.0, 0.0, d, out, 0)
     _cycle_col(n_max, temp, p, m, w2c, 0.0, 0.0, d, out, 1)
@@ -258,18 +249,13 @@ class FusedRHS:
         mission, loads = model.flight.mission, model.heat_loads.loads
         d = model.propulsion.model.design
         sink = {"pao": 0, "fuel": 1, "air": 2}
-        e = np.empty(6)
-        e[[_E_IDLE, _E_FIDLE, _E_FIMACH, _E_TT4MAX]] = (d.idle_speed, d.flight_idle_speed, d.flight_idle_mach,
-                                                         d.tt4_max_K)
-        e[_E_MAXNC] = d.max_corrected_speed ** (1.0 / d.lp_speed_exponent)
-        e[_E_MAXN] = d.max_physical_speed
         self._time_args = (
             mission.time_s, mission._mach.c, mission._alt.c, mission.temp_offset_K, LAYERS,
             np.concatenate([np.asarray(ld[3], float) for ld in loads] + [np.empty(0)]),
             np.concatenate([np.asarray(ld[4], float) for ld in loads] + [np.empty(0)]),
             np.cumsum([0] + [len(ld[3]) for ld in loads]).astype(np.int64),
             np.array([sink[ld[2]] for ld in loads], dtype=np.int64),
-            e, d._kernel_params, float(d.design_corrected_airflow_kg_s))
+            d._limit_params, d._kernel_params, float(d.design_corrected_airflow_kg_s))
 
     @classmethod
     def build(cls, model):
