@@ -23,6 +23,7 @@ import numpy as np
 
 from . import atmosphere as _atm
 from .atmosphere import LAYERS, std_atmosphere_scalar
+from .mission import pchip_scalar
 from . import fastmath as _fm
 from .constants import G0_M_S2
 from .fastmath import (_cycle_col, _hx_col, _ipp_col, _jit, _map_pump_col, _max_c, _min_c, _ssff_col, f_cp,
@@ -171,29 +172,14 @@ def aircraft_rhs(Y, tv, sp, off, hxn, hxg, packs, d, pm,
 
 
 @_jit
-def _pchip(x, c, t):
-    """``mission.PiecewiseCubic`` at a scalar time: (value, slope; slope 0 outside the span)."""
-    n = x.shape[0]
-    tc = min(max(t, x[0]), x[n - 1])
-    i = 0
-    while i < n and x[i] <= tc:    # searchsorted(side="right")
-        i += 1
-    i = min(max(i - 1, 0), c.shape[1] - 1)
-    d = tc - x[i]
-    value = ((c[0, i] * d + c[1, i]) * d + c[2, i]) * d + c[3, i]
-    slope = (3.0 * c[0, i] * d + 2.0 * c[1, i]) * d + c[2, i]
-    return value, (slope if (t >= x[0] and t <= x[n - 1]) else 0.0)
-
-
-@_jit
 def time_vector(t, mx, mach_c, alt_c, temp_offset, atm, lx, ly, loff, lsink, e, d, w2c, tv):
     """Everything that depends on mission time alone, into ``tv`` (layout ``_T_*``): flight condition
     (``Mission.condition``), dynamic pressure, sin of the flight-path angle (clipped climb rate over
     airspeed; ``_T_COSG`` is left to the caller), heat loads per sink (``lsink``
     0 PAO, 1 fuel, 2 air; tables concatenated in ``lx``, ``ly`` with offsets ``loff``) and the engine
     limits at idle and maximum speed (``engine_limits`` without bleed or offtake)."""
-    h, dh = _pchip(mx, alt_c, t)
-    m, dm = _pchip(mx, mach_c, t)
+    h, dh = pchip_scalar(mx, alt_c, t)
+    m, dm = pchip_scalar(mx, mach_c, t)
     temp, p = std_atmosphere_scalar(h, atm)
     temp += temp_offset
     rho = p / (_R76 * temp)

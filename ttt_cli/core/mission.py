@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .atmosphere import atmosphere
-from .fastmath import clip
+from .fastmath import _jit, _max_c, _min_c, as_columns
 
 
 def _pchip_edge(h0, h1, m0, m1):
@@ -53,6 +53,30 @@ def pchip_coefficients(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.stack((t / hk, (slope - dk[:-1]) / hk - t, dk[:-1], y[:-1]))
 
 
+@_jit
+def pchip_scalar(x, c, t):
+    """A PCHIP cubic (breakpoints ``x``, coefficients ``c`` (4, nseg)) at one time: (value, slope),
+    held constant (slope 0) outside the span; NaN propagates. The solver's time kernel calls it."""
+    n = x.shape[0]
+    tc = _min_c(_max_c(t, x[0]), x[n - 1])
+    i = 0
+    while i < n and x[i] <= tc:    # searchsorted(side="right")
+        i += 1
+    i = min(max(i - 1, 0), c.shape[1] - 1)
+    d = tc - x[i]
+    value = ((c[0, i] * d + c[1, i]) * d + c[2, i]) * d + c[3, i]
+    slope = (3.0 * c[0, i] * d + 2.0 * c[1, i]) * d + c[2, i]
+    return value, (slope if (t >= x[0] and t <= x[n - 1]) else 0.0)
+
+
+@_jit
+def _pchip_1d(x, c, t):
+    out = np.empty((2, t.shape[0]))
+    for k in range(t.shape[0]):
+        out[0, k], out[1, k] = pchip_scalar(x, c, t[k])
+    return out
+
+
 class PiecewiseCubic:
     """Fast evaluation of a PCHIP cubic (value and first derivative) on any array shape."""
 
@@ -61,15 +85,13 @@ class PiecewiseCubic:
         self.c = pchip_coefficients(self.x, y)  # (4, nseg): c0 (x-xi)^3 + c1 (x-xi)^2 + c2 (x-xi) + c3
 
     def __call__(self, t):
-        """(value, derivative) at ``t``; held constant (derivative 0) outside the waypoint span."""
-        tc = clip(t, self.x[0], self.x[-1])
-        i = clip(np.searchsorted(self.x, tc, side="right") - 1, 0, self.c.shape[1] - 1)
-        d = tc - self.x[i]
-        c0, c1, c2, c3 = self.c[0, i], self.c[1, i], self.c[2, i], self.c[3, i]
-        value = ((c0 * d + c1) * d + c2) * d + c3
-        slope = (3.0 * c0 * d + 2.0 * c1) * d + c2
-        inside = (t >= self.x[0]) & (t <= self.x[-1])
-        return value, np.where(inside, slope, 0.0)
+        """(value, derivative) at ``t``; held constant (derivative 0) outside the waypoint span.
+        A float time gives floats (so the scalar atmosphere follows), arrays give arrays."""
+        if isinstance(t, (float, int)):
+            return pchip_scalar(self.x, self.c, float(t))
+        shape, (tt,) = as_columns(t)
+        v = _pchip_1d(self.x, self.c, tt)
+        return v[0].reshape(shape), v[1].reshape(shape)
 
 
 class FlightCondition(NamedTuple):
