@@ -14,6 +14,7 @@ import pytest
 from ttt_cli.core.errors import InputError
 from ttt_cli.study.analysis import sobol_indices
 from ttt_cli.study.runner import run_study
+from ttt_cli.study.metrics import with_metrics
 from ttt_cli.study.sampling import cases, expected_rows
 from ttt_cli.study.spec import load_study, parse_study
 from ttt_cli.study.store import CaseStore
@@ -175,7 +176,7 @@ def test_sobol_end_to_end_and_refusals(tmp_path, short_workbook):
     outcome = run_study(study, out, workers=2)
     assert outcome.ran == 4 * (2 + 2) and outcome.failed == 0
     store = CaseStore(out / "cases.sqlite")
-    records, settings = store.records(), store.get_setting("settings")
+    records, settings = with_metrics(store.records(), study.metrics), store.get_setting("settings")
     store.close()
     # each case records its worker's peak memory: a sweep worker stays well under 300 MB (issue 7)
     rss = [r["peak_rss_mb"] for r in records if r["peak_rss_mb"] is not None]   # None: OS does not say
@@ -192,7 +193,7 @@ def test_sobol_end_to_end_and_refusals(tmp_path, short_workbook):
         sobol_indices(study, bad, settings)
     with pytest.raises(InputError, match="differ"):
         sobol_indices(study, records, dict(settings, seed=8))
-    with pytest.raises(InputError, match="differ"):
+    with pytest.raises(InputError, match="design .* changed since the 16 stored"):
         run_study(replace(study, seed=8), out)   # a changed study cannot silently reuse the store
 
 
@@ -213,7 +214,7 @@ def test_dask_backend_matches_loky(tmp_path, short_workbook):
 
 
 def test_plugin_from_a_file_in_a_two_worker_sweep(tmp_path, short_workbook):
-    """A study's `plugins` list: models from a local file work in the worker processes."""
+    """Models from a local plugin file (given as --plugin, required by the study) work in the workers."""
     import shutil
 
     import openpyxl
@@ -228,14 +229,15 @@ def test_plugin_from_a_file_in_a_two_worker_sweep(tmp_path, short_workbook):
     p = write(tmp_path, f"""
         name = "plug"
         params = "{wb_path}"
-        plugins = ["{plugin}"]
+        plugins = ["test-double-pump"]
         workers = 2
         metrics = ["mean:fuel_pump_flow_lb_per_s"]
         [parameters]
         "fuel.initial_mass" = {{ levels = [60000, 70000] }}
     """)
-    outcome = run_study(load_study(p), tmp_path / "out")
+    study = load_study(p)
+    outcome = run_study(study, tmp_path / "out", plugins=(plugin,))
     assert outcome.failed == 0 and outcome.ran == 2
-    recs = CaseStore(tmp_path / "out" / "cases.sqlite").records()
+    recs = with_metrics(CaseStore(tmp_path / "out" / "cases.sqlite").records(), study.metrics)
     flows = [r["metrics"]["mean:fuel_pump_flow_lb_per_s"] for r in recs]
     assert min(flows) > 30.0       # twice the built-in map flow (4 pumps x 5.5 lb/s at ~85 % speed ≈ 19 lb/s)

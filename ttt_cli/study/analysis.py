@@ -20,6 +20,7 @@ def cases_frame(records: list[dict]) -> pd.DataFrame:
         row.update(r["overrides"])
         row.update(r["metrics"] or {})
         row.update({f"pass:{k}": v for k, v in (r["limits"] or {}).items()})
+        row["warnings"] = len(r.get("warnings") or [])
         row["wall_s"] = r["wall_s"]
         row["peak_rss_mb"] = r.get("peak_rss_mb")
         row["error"] = r["error"] or ""

@@ -1,26 +1,62 @@
-"""Metrics of one case from its result: the catalogue a study file chooses from."""
+"""Metrics of one case: the catalogue a study file chooses from, computed from the case summary.
+
+A worker reduces its result to a *summary* — min, max, mean and final value of every channel (SI)
+and every limit's outcome — and the case store keeps that. Every metric of the catalogue is a
+function of the summary, so a study whose metric list changes is re-reported from the store
+without flying a single mission again.
+"""
 from __future__ import annotations
 
 import numpy as np
 
 from .spec import Metric
 
+STATS = ("min", "max", "mean", "final")
 
-def compute_metrics(result, metrics: tuple[Metric, ...]) -> dict[str, float]:
-    """{metric name: value} — channel statistics in the unit the channel name carries."""
+
+def case_summary(result) -> dict:
+    """What the store keeps of one finished case (JSON-able, a few kB)."""
+    stats = {}
+    for name, values in result.columns.items():
+        if name == "time_s":
+            continue
+        v = np.asarray(values, float)
+        stats[name] = [float(np.min(v)), float(np.max(v)), float(np.mean(v)), float(v[-1])]
+    limits = [{"channel": r.channel, "bound": r.bound, "passed": bool(r.passed), "margin": float(r.margin),
+               "time_outside_s": float(r.time_outside_s)} for r in result.limits]
+    return {"stats": stats, "limits": limits, "passed": bool(result.passed)}
+
+
+def _stat_of(summary: dict, target: str, kind: str, channels) -> float:
+    """``kind`` statistic of channel ``target`` (an SI or US output name) in the unit its name carries.
+    Unit conversions are increasing affine maps, so min/max/mean/final convert like single values."""
+    stats = summary["stats"]
+    i = STATS.index(kind)
+    if target in stats:
+        return stats[target][i]
+    for c in channels:
+        if c.name("us") == target and c.name("si") in stats:
+            return float(c.from_si(np.float64(stats[c.name("si")][i]), "us"))
+    raise KeyError(f"the stored case has no channel {target!r}")
+
+
+def compute_metrics(summary: dict, metrics: tuple[Metric, ...], channels=None) -> dict[str, float]:
+    """{metric name: value} from a case summary (see :func:`case_summary`)."""
+    if channels is None:
+        from ..core.channels import all_channels
+        channels = tuple(all_channels().values())
     out: dict[str, float] = {}
     for m in metrics:
         if m.kind == "passed":
-            out[m.name] = 1.0 if result.passed else 0.0
-        elif m.kind in ("max", "min", "final", "mean"):
-            v = result.series(m.target)
-            out[m.name] = float({"max": np.max, "min": np.min, "mean": np.mean, "final": lambda a: a[-1]}[m.kind](v))
+            out[m.name] = 1.0 if summary["passed"] else 0.0
+        elif m.kind in STATS:
+            out[m.name] = _stat_of(summary, m.target, m.kind, channels)
         else:
-            lims = [r for r in result.limits if r.channel == m.target]
+            rows = [r for r in summary["limits"] if r["channel"] == m.target]
             if m.kind == "time_outside":
-                out[m.name] = float(sum(r.time_outside_s for r in lims))
+                out[m.name] = float(sum(r["time_outside_s"] for r in rows))
             else:
-                out[m.name] = float(min(r.margin for r in lims))
+                out[m.name] = float(min(r["margin"] for r in rows)) if rows else float("nan")
     return out
 
 
@@ -29,10 +65,23 @@ def check_metric_targets(metrics, channel_names: set[str], limit_channels: set[s
     from ..core.params import suggest
     msgs = []
     for m in metrics:
-        if m.kind in ("max", "min", "final", "mean") and m.target not in channel_names:
+        if m.kind in STATS and m.target not in channel_names:
             msgs.append(f"metric {m.name!r}: unknown channel {m.target!r}{suggest(m.target, channel_names)} "
                         "(write the unit suffix, e.g. lca_supply_temp_degF)")
         if m.kind in ("time_outside", "margin") and m.target not in limit_channels:
             msgs.append(f"metric {m.name!r}: no limit on {m.target!r} in the Limits sheet"
                         f"{suggest(m.target, limit_channels)}")
     return msgs
+
+
+def with_metrics(records: list[dict], metrics: tuple[Metric, ...]) -> list[dict]:
+    """Stored records with ``metrics`` (the study's current list) and per-limit pass/fail added."""
+    from ..core.channels import all_channels
+    channels = tuple(all_channels().values())
+    out = []
+    for r in records:
+        s = r.get("summary")
+        ok = r["status"] == "ok" and s is not None
+        out.append(dict(r, metrics=compute_metrics(s, metrics, channels) if ok else None,
+                        limits={f"{x['channel']}.{x['bound']}": x["passed"] for x in s["limits"]} if ok else None))
+    return out

@@ -8,6 +8,7 @@ import pandas as pd
 
 from ..core.errors import InputError
 from .analysis import cases_frame, pass_rates, sobol_indices
+from .metrics import with_metrics
 from .spec import Study
 from .store import CaseStore
 
@@ -15,9 +16,9 @@ from .store import CaseStore
 def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[str]]:
     """Write the tables (and plots when available); returns (files, notes such as analysis refusals)."""
     out_dir = Path(out_dir)
-    store = CaseStore(out_dir / "cases.sqlite")
+    store = CaseStore(out_dir / "cases.sqlite", create=False)
     try:
-        records = store.records()
+        records = with_metrics(store.records(), study.metrics)   # the current metric list, from the summaries
         settings = store.get_setting("settings")
         meta = store.get_setting("study") or {}
     finally:
@@ -47,6 +48,8 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
         rates.to_excel(xw, sheet_name="Limits", index=False)
         (sobol if sobol is not None else pd.DataFrame({"note": notes or ["grid study: no Sobol indices"]})
          ).to_excel(xw, sheet_name="Sobol", index=False)
+        pd.DataFrame([{"case_id": r["case_id"], "warning": w} for r in records for w in (r.get("warnings") or [])],
+                     columns=["case_id", "warning"]).to_excel(xw, sheet_name="Warnings", index=False)
     files.append(xlsx)
     try:
         from . import plots

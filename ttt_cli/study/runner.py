@@ -1,12 +1,17 @@
-"""Runs a study's cases over worker processes (joblib loky, or a Dask cluster) into the case store.
+"""Runs a study's cases over worker processes (our supervised local pool, or a Dask cluster) into the
+case store.
 
 The runner knows nothing of the physics: a case is a dict of parameter overrides handed to the
-public API. Exceptions inside a case are caught in the worker and come back as failed records.
+public API, reduced by the worker to a summary (see :mod:`.metrics`). Exceptions inside a case are
+caught in the worker and come back as failed records; a worker that dies or hangs is the pool's to
+handle (:mod:`.pool`). Plugin code is loaded only from what the user chose (``--plugin`` paths and
+installed packages); a study file can require plugins but never load one.
 """
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import sys
 import time
 import traceback
@@ -15,10 +20,12 @@ from pathlib import Path
 
 from .. import __version__
 from ..core.errors import InputError, Problem, SimulationError
-from .metrics import check_metric_targets, compute_metrics
-from .sampling import cases as make_cases
-from .spec import Study
-from .store import CaseStore
+from .metrics import case_summary, check_metric_targets
+from .sampling import expected_rows, iter_cases
+from .spec import Study, _shown
+from .store import CaseStore, StudyLock, damaged
+
+MAX_CASES = 100_000         # above this a study needs --max-cases: a typo in a grid is not a week of work
 
 
 @dataclass
@@ -30,32 +37,35 @@ class SweepOutcome:
     resumed: bool
     wall_s: float
     store_path: Path
+    workers: int = 0
     failures: list = field(default_factory=list)
+    warned: list = field(default_factory=list)
 
 
-def case_key(base_digest: str, overrides: dict, versions: list) -> str:
-    doc = {"base": base_digest, "overrides": overrides, "versions": versions}
+def case_key(fingerprint_sha: str, case_id: int, overrides: dict) -> str:
+    """A case's key: its position in the design, its inputs and the study's fingerprint."""
+    doc = {"study": fingerprint_sha, "case_id": case_id, "overrides": overrides}
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
 
 
-def run_case(params, case_id: int, key: str, overrides: dict, metrics, timeout_s=None) -> dict:
-    """Worker side: simulate one case and reduce it to metrics; never raises."""
+def run_case(params, case_id: int, key: str, overrides: dict, timeout_s=None) -> dict:
+    """Worker side: simulate one case and reduce it to its summary; never raises.
+
+    ``timeout_s`` is checked between solver steps (a clean failure that keeps the worker); a call that
+    never returns is stopped from outside by the pool."""
     import ttt_cli
     t0 = time.perf_counter()
-    rec = {"key": key, "case_id": case_id, "overrides": overrides}
+    rec = {"key": key, "case_id": case_id, "overrides": overrides, "warnings": []}
     try:
         p = params.with_overrides(overrides)
 
         def watchdog(t, t_end):
-            if timeout_s is not None and time.perf_counter() - t0 > timeout_s:
-                raise SimulationError(f"case timed out after {timeout_s:g} s of wall time (at t = {t:.0f} s)")
+            if time.perf_counter() - t0 > timeout_s:
+                raise SimulationError(f"timed out after {timeout_s:g} s of wall time (at mission time {t:.0f} s)")
 
         result = ttt_cli.simulate(p, progress=watchdog if timeout_s else None)
-        rec.update(status="ok", metrics=compute_metrics(result, metrics),
-                   limits={f"{r.channel}.{r.bound}": bool(r.passed) for r in result.limits})
-    except BaseException as exc:  # noqa: BLE001 - a case must never take the sweep down
-        if isinstance(exc, KeyboardInterrupt):
-            raise
+        rec.update(status="ok", summary=case_summary(result), warnings=list(result.metadata.get("warnings", [])))
+    except Exception as exc:  # noqa: BLE001 - a case must never take the sweep down
         rec.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
     rec["wall_s"] = time.perf_counter() - t0
     rec["peak_rss_mb"] = peak_rss_mb()
@@ -66,8 +76,8 @@ def peak_rss_mb() -> float | None:
     """This process's peak resident memory so far (MB), or None where the OS does not say.
 
     Linux: ``VmHWM`` of /proc/self/status, the high-water mark of this process's own address space.
-    (``getrusage``'s ``ru_maxrss`` survives ``exec``, so a loky worker would report at least the RSS
-    its parent had when it was spawned.) Elsewhere ``ru_maxrss``.
+    (``getrusage``'s ``ru_maxrss`` survives ``exec``, so a spawned worker would report at least the
+    RSS its parent had.) Elsewhere ``ru_maxrss``.
     """
     try:
         with open("/proc/self/status") as f:
@@ -84,33 +94,7 @@ def peak_rss_mb() -> float | None:
     return kb / (1 << 20) if sys.platform == "darwin" else kb / 1024.0   # macOS reports bytes
 
 
-def prepare(study: Study):
-    """Load the base parameters and every case's overrides, validated in the parent (all problems at once)."""
-    import ttt_cli
-    from ..core.channels import all_channels
-    base = ttt_cli.load_params(study.params_path, plugins=study.plugins)
-    problems = []
-    case_list = make_cases(study)
-    seen = set()
-    for ov in case_list:
-        try:
-            base.with_overrides(ov)
-        except InputError as exc:
-            for p in exc.problems:
-                if (p.key, p.message) not in seen:
-                    seen.add((p.key, p.message))
-                    problems.append(Problem(p.message, file=study.source, key=f"parameters.{p.key}"))
-    chans = all_channels()
-    names = {c.name("us") for c in chans.values()} | {c.name("si") for c in chans.values()}
-    limit_channels = set(base.table("Limits")["channel"])
-    problems += [Problem(m, file=study.source, key="metrics") for m in
-                 check_metric_targets(study.metrics, names, limit_channels)]
-    if problems:
-        raise InputError(problems, "invalid study")
-    return base, case_list
-
-
-def warm_worker(plugin_paths: tuple[str, ...] = ()) -> dict:
+def warm_worker(plugin_paths: tuple[str, ...] = ()):
     """Worker side, before any case: import ttt, load the plugins and the compiled kernels, so the
     first real case does not pay for them (runs while the parent is still loading the study)."""
     import numpy as np
@@ -123,93 +107,208 @@ def warm_worker(plugin_paths: tuple[str, ...] = ()) -> dict:
     y = m.initial_state()
     m.rhs(0.0, y)
     m.evaluate(np.array([0.0, 1.0]), np.repeat(y[:, None], 2, axis=1))
-    return {"warmup": True}
+    return None
 
 
-def run_study(study: Study, out_dir: Path, *, workers: int | None = None, backend: str = "loky",
-              scheduler: str | None = None, restart: bool = False, retry_failed: bool = False,
-              fail_fast: bool = False, progress=None) -> SweepOutcome:
+def _pool_task(_state, params, case_id, key, overrides, timeout_s):
+    return run_case(params, case_id, key, overrides, timeout_s)
+
+
+# ----------------------------------------------------------------------------- checks in the parent
+def check_size(study: Study, max_cases: int = MAX_CASES) -> int:
+    """The case count from the spec; refuse (before anything is generated) above ``max_cases``."""
+    total = expected_rows(study)
+    if total > max_cases:
+        raise InputError([Problem(f"this study has {total:,} cases, more than the {max_cases:,} allowed without "
+                                  f"--max-cases (at ~0.3 s a mission on 2 workers: "
+                                  f"{_duration(total * 0.3 / 2)}); check the levels or the Sobol' n, or run "
+                                  f"again with --max-cases {total}", file=study.source)], "study too large")
+    return total
+
+
+def _duration(s: float) -> str:
+    for unit, size in (("days", 86400), ("hours", 3600), ("minutes", 60)):
+        if s >= size:
+            return f"about {s / size:,.1f} {unit}"
+    return f"about {s:.0f} s"
+
+
+def check_requirements(study: Study, plugin_set) -> list[Problem]:
+    """A study may require plugins; it never loads them. Each one not loaded is a problem."""
+    loaded_names = {row["name"] for row in plugin_set.describe()}
+    loaded_paths = {str(Path(p).resolve()) for p in plugin_set.paths}
+    problems = []
+    for req in study.requires:
+        if req.name and req.name in loaded_names:
+            continue
+        if req.path and not req.name and str(Path(req.path).resolve()) in loaded_paths:
+            continue
+        hint = f"run again with --plugin {_shown(req.path)}" if req.path else \
+            "install its package or run again with --plugin PATH"
+        problems.append(Problem(f"this study needs {req.describe()}, which is not loaded; {hint} "
+                                "(a study file never loads plugin code by itself)", file=study.source, key="plugins"))
+    return problems
+
+
+def _validate_levels(study: Study, base) -> list[Problem]:
+    """Each parameter's levels (or bounds) checked once against the schema, not each case: the
+    checks are per value, so this finds every problem of every case."""
+    problems, seen = [], set()
+    for pr in study.parameters:
+        for v in (pr.levels or pr.bounds or ()):
+            if (pr.name, v) in seen:
+                continue
+            seen.add((pr.name, v))
+            try:
+                base.with_overrides({pr.name: v})
+            except InputError as exc:
+                for p in exc.problems:
+                    problems.append(Problem(p.message, file=study.source, key=f"parameters.{pr.name}"))
+                if not base.schema.has(pr.name):
+                    break              # one message for an unknown name, not one per level
+    return problems
+
+
+def prepare(study: Study, plugins: tuple[str, ...] = (), problems: list[Problem] | tuple = ()):
+    """Load the base parameters and check the study against them: plugins required, parameter names
+    and values, metric targets. Every problem (with those of the study file) in one InputError."""
+    import ttt_cli
+    from ..core.channels import all_channels
+    problems = list(problems)
+    try:
+        base = ttt_cli.load_params(study.params_path, plugins=plugins)
+    except InputError as exc:
+        raise InputError(problems + exc.problems, "invalid study") from None
+    problems += check_requirements(study, ttt_cli.api.plugin_set(base.plugin_paths))
+    problems += _validate_levels(study, base)
+    chans = all_channels()
+    names = {c.name("us") for c in chans.values()} | {c.name("si") for c in chans.values()}
+    limit_channels = set(base.table("Limits")["channel"])
+    problems += [Problem(m, file=study.source, key="metrics") for m in
+                 check_metric_targets(study.metrics, names, limit_channels)]
+    if problems:
+        raise InputError(problems, "invalid study")
+    return base
+
+
+def fingerprint(study: Study, base) -> dict:
+    """Everything a stored case depends on besides its own overrides."""
+    import ttt_cli
+    plugins = []
+    for row in ttt_cli.api.plugin_set(base.plugin_paths).describe():
+        src = Path(row["source"])
+        files = sorted(src.rglob("*.py")) if src.is_dir() else [src] if src.is_file() else []
+        sha = hashlib.sha256(b"".join(f.read_bytes() for f in files)).hexdigest()[:16] if files else None
+        plugins.append({"name": row["name"], "version": row["version"], "source": row["source"], "sha256": sha})
+    return {"ttt_version": __version__, "params_sha256": base.digest(), "plugins": plugins,
+            "settings": json.loads(json.dumps(study.settings()))}
+
+
+_WHAT = {"ttt_version": "the ttt version", "params_sha256": "the parameter values (workbook)",
+         "plugins": "the plugins (names, versions or code)", "settings": "the study's design (method, parameters, "
+                                                                          "levels or bounds, Sobol' n, seed)"}
+
+
+def _open_store(study: Study, base, total: int, out_dir: Path, restart: bool, retry_failed: bool):
+    store_path = out_dir / "cases.sqlite"
+    if restart:
+        for p in (store_path, Path(f"{store_path}-journal")):
+            if p.exists():
+                p.unlink()
+    store = CaseStore(store_path)
+    fp = fingerprint(study, base)
+    stored = store.get_setting("fingerprint")
+    status = store.status()
+    if stored is not None and stored != fp:
+        changed = [_WHAT[k] for k in _WHAT if stored.get(k) != fp.get(k)] or ["the study's fingerprint"]
+        store.close()
+        raise InputError([Problem(f"{' and '.join(changed)} changed since the {len(status)} stored case(s) were run; "
+                                  "they would not belong to this study. Run again with --restart to discard them "
+                                  "and start over, or use another --out", file=str(store_path))],
+                         "study inputs changed")
+    fp_sha = hashlib.sha256(json.dumps(fp, sort_keys=True).encode()).hexdigest()
+    store.set_setting("fingerprint", fp)
+    store.set_setting("settings", fp["settings"])
+    store.set_setting("study", {"name": study.name, "source": study.source, "ttt_version": __version__,
+                                "params": base.source, "params_sha256": base.file_sha256})
+    stray = [i for i in status if i >= total]
+    if stray:
+        store.close()
+        raise damaged(store_path, f"it holds case {stray[0]}, beyond this study's {total} cases")
+
+    def todo():
+        for i, ov in enumerate(iter_cases(study)):
+            k = case_key(fp_sha, i, ov)
+            have = status.get(i)
+            if have is not None and have[0] != k:
+                raise damaged(store_path, f"case {i} was stored for other inputs than this study's case {i}")
+            if have is None or (retry_failed and have[1] == "failed"):
+                yield i, k, ov
+
+    skipped = sum(1 for _k, s in status.values() if s == "ok" or not retry_failed)
+    outcome = SweepOutcome(total, skipped, 0, 0, skipped > 0, 0.0, store_path)
+    return store, todo(), outcome
+
+
+# ----------------------------------------------------------------------------- the sweep
+def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), workers: int | None = None,
+              backend: str = "local", scheduler: str | None = None, restart: bool = False,
+              retry_failed: bool = False, fail_fast: bool = False, max_cases: int = MAX_CASES,
+              study_problems=(), progress=None) -> SweepOutcome:
     """Run (or resume) a study; every finished case is stored as it arrives.
 
-    With the loky backend the workers are started and warmed up first, and the parent loads and
-    validates the study while they do: the job list is a generator that joblib consumes lazily.
+    ``plugins`` are the plugin files the user named (``--plugin``); ``study_problems`` are problems
+    already found in the study file, reported together with those found here. The local workers start
+    first; the parent loads and checks the workbook while they warm up.
     """
-    from joblib import Parallel, delayed, parallel_config
     wall0 = time.perf_counter()
     out_dir = Path(out_dir)
+    from ..api import _paths
+    plugins = _paths(plugins)
+    total = check_size(study, max_cases)
+    n_workers = max(1, min(workers or study.workers, total))
     state: dict = {}
 
-    def case_jobs():
-        base, case_list = prepare(study)                     # InputError here: nothing stored
-        store, todo, outcome = _open_store(study, base, case_list, out_dir, restart, retry_failed)
+    def jobs():
+        base = prepare(study, plugins, study_problems)            # InputError here: nothing stored
+        store, todo, outcome = _open_store(study, base, total, out_dir, restart, retry_failed)
+        outcome.workers = n_workers
         state.update(store=store, outcome=outcome)
         if progress:
             progress("start", outcome)
         for i, k, ov in todo:
-            yield delayed(run_case)(base, i, k, ov, study.metrics, study.case_timeout_s)
+            yield (i, (base, i, k, ov, study.case_timeout_s))
 
-    n_jobs = workers or study.workers
-    try:
-        if backend == "dask":
-            jobs = list(case_jobs())
-            if jobs:
-                from distributed import Client
-                client = Client(scheduler) if scheduler else Client(processes=True, n_workers=n_jobs,
-                                                                    threads_per_worker=1)
-                try:
-                    with parallel_config(backend="dask"):
-                        _drain(Parallel(n_jobs=-1, return_as="generator_unordered")(jobs), state, fail_fast,
-                               progress)
-                finally:
-                    client.close()
-        else:
-            def all_jobs():
-                if n_jobs > 1:
-                    for _ in range(n_jobs):
-                        yield delayed(warm_worker)(tuple(study.plugins))
-                yield from case_jobs()
-            _drain(Parallel(n_jobs=n_jobs, backend=backend, return_as="generator_unordered",
-                            pre_dispatch="2*n_jobs")(all_jobs()), state, fail_fast, progress)
-        outcome, store = state["outcome"], state["store"]
-        outcome.wall_s = time.perf_counter() - wall0
-        outcome.failures = [r for r in store.records() if r["status"] == "failed"]
-        outcome.failed = len(outcome.failures)
-        return outcome
-    finally:
-        if "store" in state:
-            state["store"].close()
+    def failed(job, reason):
+        i, (_base, _i, k, ov, _t) = job
+        return {"key": k, "case_id": i, "overrides": ov, "status": "failed", "error": reason, "warnings": []}
 
-
-def _open_store(study, base, case_list, out_dir, restart, retry_failed):
-    import ttt_cli
-    store_path = out_dir / "cases.sqlite"
-    if restart and store_path.exists():
-        store_path.unlink()
-    store = CaseStore(store_path)
-    stored = store.get_setting("settings")
-    if stored is not None and stored != json.loads(json.dumps(study.settings())):
-        store.close()
-        raise InputError([Problem("the study's sampling settings differ from those stored in "
-                                  f"{store_path}; use --restart to start over", file=study.source)],
-                         "study changed")
-    store.set_setting("settings", study.settings())
-    store.set_setting("study", {"name": study.name, "source": study.source, "ttt_version": __version__,
-                                "metrics": [m.name for m in study.metrics],
-                                "params": base.source, "params_sha256": base.file_sha256})
-    versions = [(r["name"], r["version"]) for r in ttt_cli.api.plugin_set(base.plugin_paths).describe()]
-    digest = base.digest()
-    keyed = [(i, case_key(digest, ov, versions), ov) for i, ov in enumerate(case_list)]
-    status = store.status()
-    todo = [(i, k, ov) for i, k, ov in keyed
-            if status.get(k) is None or (retry_failed and status.get(k) == "failed")]
-    skipped = len(keyed) - len(todo)
-    return store, todo, SweepOutcome(len(keyed), skipped, 0, 0, skipped > 0, 0.0, store_path)
+    with StudyLock(out_dir):
+        try:
+            if backend == "dask":
+                results = _dask_results(jobs(), scheduler, n_workers, study.case_timeout_s, failed)
+            else:
+                from .pool import run_pool
+                results = run_pool(jobs(), n_workers, init=warm_worker, init_args=(plugins,),
+                                   task=_pool_task, failed=failed, timeout_s=study.case_timeout_s)
+            try:
+                _drain(results, state, fail_fast, progress)
+            finally:
+                results.close()          # stops the workers, also on Ctrl-C or an error
+            outcome, store = state["outcome"], state["store"]
+            outcome.wall_s = time.perf_counter() - wall0
+            records = store.records()
+            outcome.failures = [r for r in records if r["status"] == "failed"]
+            outcome.failed = len(outcome.failures)
+            outcome.warned = [r for r in records if r.get("warnings")]
+            return outcome
+        finally:
+            if "store" in state:
+                state["store"].close()
 
 
 def _drain(results, state: dict, fail_fast: bool, progress) -> None:
     for rec in results:
-        if rec.get("warmup"):
-            continue
         state["store"].put(rec)
         outcome = state["outcome"]
         outcome.ran += 1
@@ -219,3 +318,77 @@ def _drain(results, state: dict, fail_fast: bool, progress) -> None:
             progress("case", outcome, rec)
         if fail_fast and rec["status"] != "ok":
             break
+
+
+def _dask_client(scheduler: str | None, n_workers: int):
+    """A client of the given scheduler (fails within ~10 s, naming the address), or a local cluster."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError([Problem("the Dask backend needs the 'distributed' package: pip install 'ttt[dask]'",
+                                  key="--backend dask")], "Dask is not installed") from None
+    if scheduler is None:
+        return Client(processes=True, n_workers=n_workers, threads_per_worker=1, dashboard_address=None)
+    try:
+        return Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError([Problem(f"cannot connect to the Dask scheduler ({msg[:200]}); check the address "
+                                  "(tcp://host:port) and that the scheduler is running",
+                                  key=f"--scheduler {scheduler}")], "Dask scheduler unreachable") from None
+
+
+def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
+    """Cases on a Dask cluster, a bounded number in flight. A worker that dies is the cluster's to
+    replace (Dask retries the case, then reports KilledWorker: recorded as failed); a case past its
+    deadline is recorded as failed and its worker restarted."""
+    from distributed import wait as dask_wait
+    jobs = iter(jobs)
+    first = next(jobs, None)        # loads and checks the study before connecting
+    if first is None:
+        return
+    client = _dask_client(scheduler, n_workers)
+    try:
+        width = max(2, 2 * sum(client.nthreads().values()))
+        inflight: dict = {}
+        queue = [first]
+
+        def submit(job):
+            fut = client.submit(run_case, *job[1], pure=False, retries=0)
+            inflight[fut] = (job, None if timeout_s is None else time.monotonic() + timeout_s + 30.0)
+
+        while True:
+            while len(inflight) < width:
+                job = queue.pop() if queue else next(jobs, None)
+                if job is None:
+                    break
+                submit(job)
+            if not inflight:
+                return
+            deadlines = [d for _j, d in inflight.values() if d is not None]
+            timeout = None if not deadlines else max(0.1, min(deadlines) - time.monotonic())
+            try:
+                done = dask_wait(list(inflight), timeout=timeout, return_when="FIRST_COMPLETED").done
+            except TimeoutError:
+                done = set()
+            for fut in list(done):
+                job, _d = inflight.pop(fut)
+                if fut.status == "finished":
+                    yield fut.result()
+                else:
+                    exc = fut.exception()
+                    yield failed(job, f"{type(exc).__name__} on the Dask cluster: {exc}")
+            now = time.monotonic()
+            for fut, (job, d) in list(inflight.items()):
+                if d is not None and now >= d:
+                    inflight.pop(fut)
+                    where = [w for w, keys in client.processing().items() if fut.key in keys]
+                    fut.cancel()
+                    if where:
+                        try:
+                            client.restart_workers(where)
+                        except Exception:  # noqa: BLE001 - best effort: the case is recorded either way
+                            pass
+                    yield failed(job, f"timed out after {timeout_s:g} s of wall time on the Dask cluster")
+    finally:
+        client.close()

@@ -1,9 +1,13 @@
-"""Case generation: full-factorial grids and Saltelli/Sobol' samples (SALib)."""
+"""Case generation: full-factorial grids and Saltelli/Sobol' samples (SALib).
+
+A case's identity is its position in the design: Sobol' matrices repeat points and users type
+duplicate grid levels, and each of those is a case of its own.
+"""
 from __future__ import annotations
 
 import itertools
-
-import numpy as np
+import math
+from typing import Iterator
 
 from .spec import Study
 
@@ -13,20 +17,33 @@ def salib_problem(study: Study) -> dict:
             "bounds": [list(p.bounds) for p in study.parameters]}
 
 
-def cases(study: Study) -> list[dict[str, float]]:
-    """The study's cases as parameter overrides (template units), in a fixed order."""
+def expected_rows(study: Study) -> int:
+    """The number of cases, from the spec alone (nothing is generated)."""
+    d = len(study.parameters)
+    if study.method == "grid":
+        return math.prod(len(p.levels) for p in study.parameters)
+    return study.sobol_n * (2 * d + 2 if study.second_order else d + 2)
+
+
+def iter_cases(study: Study) -> Iterator[dict[str, float]]:
+    """The study's cases as parameter overrides (template units), in a fixed order, one at a time.
+
+    A grid is never held in memory; a Sobol' sample is one (rows x parameters) matrix, which the
+    runner only asks for once the case count has been checked.
+    """
     names = [p.name for p in study.parameters]
     if study.method == "grid":
-        return [dict(zip(names, combo)) for combo in itertools.product(*(p.levels for p in study.parameters))]
+        for combo in itertools.product(*(p.levels for p in study.parameters)):
+            yield dict(zip(names, combo))
+        return
     from SALib.sample import sobol as sobol_sample
     # SALib only warns for a non-power-of-two N; the study loader has already rejected one
     X = sobol_sample.sample(salib_problem(study), study.sobol_n, calc_second_order=study.second_order,
                             scramble=True, seed=study.seed)
-    return [dict(zip(names, (float(v) for v in row))) for row in X]
+    for row in X:
+        yield dict(zip(names, (float(v) for v in row)))
 
 
-def expected_rows(study: Study) -> int:
-    d = len(study.parameters)
-    if study.method == "grid":
-        return int(np.prod([len(p.levels) for p in study.parameters]))
-    return study.sobol_n * (2 * d + 2 if study.second_order else d + 2)
+def cases(study: Study) -> list[dict[str, float]]:
+    """All cases as a list (small studies, analysis)."""
+    return list(iter_cases(study))

@@ -5,8 +5,8 @@ name = "hx_mass"
 params = "params/template.xlsx"        # optional: default is the bundled aircraft
 method = "grid"                         # or "sobol"
 workers = 2
-plugins = []                            # local plugin files or folders
-case_timeout = 120                      # s of wall time per case (optional)
+plugins = ["acme"]                      # plugins the study needs (loaded by the user, never by the file)
+case_timeout = 120                      # s of wall time per case (default 600)
 metrics = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp", "margin:lca_supply_temp", "passed"]
 
 [parameters]                            # dotted names, values in the template's units
@@ -22,6 +22,7 @@ seed = 1
 """
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +31,10 @@ import numpy as np
 
 from ..core.errors import InputError, Problem
 from ..core.params import suggest
+
+DEFAULT_CASE_TIMEOUT_S = 600.0      # a mission takes ~0.3 s: ten minutes means a model that never returns
+MAX_NAME = 100
+_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.+-]*$")
 
 TOP_KEYS = {"name", "params", "method", "workers", "plugins", "metrics", "parameters", "sobol", "case_timeout",
             "description"}
@@ -52,6 +57,30 @@ class Metric:
 
 
 @dataclass(frozen=True)
+class PluginRequirement:
+    """A plugin the study needs: by name (``"acme"``), by file (``"plugins/acme.py"``, resolved
+    relative to the study file), or both (``{ name = "acme", path = "..." }``). Requirements are
+    checked, never loaded: plugin code runs only when the user names it with ``--plugin`` or
+    installs it."""
+
+    name: str | None = None
+    path: str | None = None
+
+    def describe(self) -> str:
+        if self.name and self.path:
+            return f"plugin {self.name!r} ({_shown(self.path)})"
+        return f"plugin {self.name!r}" if self.name else f"plugin file {_shown(self.path)}"
+
+
+def _shown(path: str) -> str:
+    """A path as a user would type it here: relative to the current folder where possible."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+@dataclass(frozen=True)
 class ParameterRange:
     name: str
     levels: tuple[float, ...] = ()
@@ -66,8 +95,8 @@ class Study:
     metrics: tuple[Metric, ...]
     params_path: str | None = None
     workers: int = 2
-    plugins: tuple[str, ...] = ()
-    case_timeout_s: float | None = None
+    requires: tuple[PluginRequirement, ...] = ()
+    case_timeout_s: float | None = DEFAULT_CASE_TIMEOUT_S
     sobol_n: int = 0
     second_order: bool = False
     seed: int = 0
@@ -84,18 +113,39 @@ class Study:
 
 def load_study(path: str | Path) -> Study:
     """Parse and validate a study file; every problem reported at once (file and key named)."""
-    path = Path(path)
-    f = str(path)
-    if not path.is_file():
-        raise InputError([Problem("study file does not exist", file=f)], "invalid study")
-    try:
-        doc = tomllib.loads(path.read_text())
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError([Problem(f"is not valid TOML: {exc}", file=f)], "invalid study") from None
-    return parse_study(doc, f, base_dir=path.parent)
+    study, problems = load_study_lenient(path)
+    if problems:
+        raise InputError(problems, "invalid study")
+    return study
 
 
 def parse_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> Study:
+    """The study of a parsed TOML document; raises :class:`InputError` with every problem."""
+    study, problems = read_study(doc, f, base_dir)
+    if problems:
+        raise InputError(problems, "invalid study")
+    return study
+
+
+def load_study_lenient(path: str | Path) -> tuple[Study | None, list[Problem]]:
+    """The study and its problems, without raising for problems of content: the runner adds the
+    problems that need the workbook (unknown parameters, channels, limits) so all come in one list."""
+    path = Path(path)
+    f = str(path)
+    if not path.is_file():
+        return None, [Problem("study file does not exist", file=f)]
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        return None, [Problem(f"is not valid TOML: {exc}", file=f)]
+    except OSError as exc:
+        return None, [Problem(f"cannot be read: {exc.strerror or exc}", file=f)]
+    return read_study(doc, f, base_dir=path.parent)
+
+
+def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> tuple[Study, list[Problem]]:
+    """Parse a study document: (the study as far as it could be read, every problem found).
+    Relative paths in it (``params``, plugin files) are relative to the study file's folder."""
     problems: list[Problem] = []
 
     def bad(key, msg):
@@ -105,8 +155,10 @@ def parse_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> 
         if k not in TOP_KEYS:
             bad(k, f"unknown key{suggest(k, TOP_KEYS)}; allowed: {', '.join(sorted(TOP_KEYS))}")
     name = doc.get("name")
-    if not isinstance(name, str) or not name.strip() or any(c in name for c in "/\\"):
-        bad("name", "needs a name (text without slashes): it names the output folder")
+    if not isinstance(name, str) or not _NAME_RE.match(name.strip()) or len(name.strip()) > MAX_NAME:
+        shown = repr(name) if not isinstance(name, str) or len(name) <= 40 else repr(name[:40] + "…")
+        bad("name", f"is {shown}; it names the output folder, so it must start with a letter or digit and "
+                    f"hold only letters, digits, spaces and _ . + - (at most {MAX_NAME} characters)")
         name = "study"
     method = doc.get("method", "grid")
     if method not in ("grid", "sobol"):
@@ -115,24 +167,19 @@ def parse_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> 
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
         bad("workers", f"is {workers!r}; expected a whole number >= 1")
         workers = 2
-    plugins = doc.get("plugins", [])
-    if not isinstance(plugins, list) or not all(isinstance(p, str) for p in plugins):
-        bad("plugins", "expected a list of plugin file or folder paths")
-        plugins = []
     base = base_dir or Path(".")
-    plugins = tuple(str((base / p) if not Path(p).is_absolute() else Path(p)) for p in plugins)
+    requires = _requirements(doc.get("plugins", []), base, bad)
     params_path = doc.get("params")
     if params_path is not None:
-        if not isinstance(params_path, str):
-            bad("params", "expected the path of a parameter workbook")
+        if not isinstance(params_path, str) or not params_path.strip():
+            bad("params", "expected the path of a parameter workbook (relative to the study file)")
             params_path = None
         else:
-            p = Path(params_path)
-            params_path = str(p if p.is_absolute() or p.exists() else base / p)
-    timeout = doc.get("case_timeout")
-    if timeout is not None and (not isinstance(timeout, (int, float)) or isinstance(timeout, bool) or timeout <= 0):
-        bad("case_timeout", f"is {timeout!r}; expected seconds > 0")
-        timeout = None
+            params_path = str(base / params_path)       # base / absolute path = the absolute path
+    timeout = doc.get("case_timeout", DEFAULT_CASE_TIMEOUT_S)
+    if not _num(timeout) or timeout <= 0:
+        bad("case_timeout", f"is {timeout!r}; expected seconds > 0 (default {DEFAULT_CASE_TIMEOUT_S:g})")
+        timeout = DEFAULT_CASE_TIMEOUT_S
     metrics = _metrics(doc.get("metrics", ["passed"]), bad)
     ranges = _parameters(doc.get("parameters"), method, bad)
     sob = doc.get("sobol", {})
@@ -158,10 +205,31 @@ def parse_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> 
             seed = 0
     elif sob:
         bad("sobol", "only applies with method = 'sobol'")
-    if problems:
-        raise InputError(problems, "invalid study")
-    return Study(name.strip(), method, ranges, metrics, params_path, workers, plugins, timeout, n, second, seed,
-                 source=f, description=str(doc.get("description", "")))
+    return Study(name.strip(), method, ranges, metrics, params_path, workers, requires, float(timeout), n, second,
+                 seed, source=f, description=str(doc.get("description", ""))), problems
+
+
+def _requirements(raw, base: Path, bad) -> tuple[PluginRequirement, ...]:
+    """``plugins``: names, file paths, or ``{ name, path }`` tables. Nothing here is imported."""
+    if not isinstance(raw, list):
+        bad("plugins", "expected a list of plugin names, plugin file paths or { name = ..., path = ... } tables")
+        return ()
+    out = []
+    for i, item in enumerate(raw):
+        if isinstance(item, str) and item.strip():
+            item = item.strip()
+            if item.endswith(".py") or "/" in item or "\\" in item:
+                out.append(PluginRequirement(path=str(base / item)))
+            else:
+                out.append(PluginRequirement(name=item))
+        elif isinstance(item, dict) and set(item) <= {"name", "path"} and item and \
+                all(isinstance(v, str) and v.strip() for v in item.values()):
+            path = item.get("path")
+            out.append(PluginRequirement(item.get("name"), str(base / path) if path else None))
+        else:
+            bad(f"plugins[{i}]", f"is {item!r}; expected a plugin name, a plugin file path or "
+                                 "{ name = ..., path = ... }")
+    return tuple(out)
 
 
 def _metrics(raw, bad) -> tuple[Metric, ...]:

@@ -1,0 +1,192 @@
+"""Local worker processes for a sweep, supervised from the parent.
+
+Why our own pool rather than joblib/loky or ``concurrent.futures``: those abort every case in flight
+when one worker dies (a segfault in a plugin's C code, the OOM killer) and cannot stop a model call
+that never returns. Here each worker runs one case at a time over its own pipe, the parent holds a
+wall-clock deadline per case, and a worker that dies or overruns is killed, its case recorded as
+failed, and a fresh worker started in its place. Workers exit by themselves when the parent dies.
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import signal
+import sys
+import threading
+import time
+from multiprocessing.connection import wait
+from typing import Callable, Iterable, Iterator
+
+HARD_GRACE_S = 2.0          # past the cooperative timeout, before the parent kills the worker
+STARTUP_FAILURES = 3        # workers that die before their first case: then the sweep stops
+
+
+class PoolError(RuntimeError):
+    """Workers cannot be started (they die before running anything)."""
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Make this worker exit when the parent does, even if the parent is SIGKILLed."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL)          # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent_pid:                 # the parent died before prctl took effect
+        os._exit(3)
+
+    def watch():                                   # portable fallback: poll for re-parenting
+        while True:
+            time.sleep(0.5)
+            if os.getppid() != parent_pid:
+                os._exit(3)
+    threading.Thread(target=watch, daemon=True, name="ttt-parent-watch").start()
+
+
+def _worker_main(conn, parent_pid: int, init: Callable, init_args: tuple, task: Callable) -> None:
+    _die_with_parent(parent_pid)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C is the parent's to handle
+    try:
+        try:
+            state = init(*init_args)
+        except Exception as exc:                   # noqa: BLE001 - reported by the parent, not as a traceback
+            conn.send(("init_failed", f"{type(exc).__name__}: {exc}"))
+            return
+        conn.send(("ready", os.getpid()))
+        while True:
+            try:
+                msg = conn.recv()
+            except EOFError:                       # parent gone
+                return
+            if msg is None:
+                return
+            conn.send(("done", task(state, *msg)))
+    except (BrokenPipeError, EOFError, KeyboardInterrupt):
+        return
+
+
+class _Worker:
+    def __init__(self, ctx, init, init_args, task):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_worker_main, args=(child, os.getpid(), init, init_args, task),
+                                daemon=True, name="ttt-sweep-worker")
+        self.proc.start()
+        child.close()
+        self.ready = False
+        self.job = None                 # (tag, args) of the case it runs
+        self.deadline = None            # monotonic time after which it is killed
+
+    def kill(self) -> None:
+        if self.proc.is_alive():
+            self.proc.kill()
+        self.proc.join(5)
+        self.conn.close()
+
+
+def describe_exit(code: int | None) -> str:
+    if code is None:
+        return "worker died"
+    if code < 0:
+        try:
+            return f"worker died: signal {-code} ({signal.Signals(-code).name})"
+        except ValueError:
+            return f"worker died: signal {-code}"
+    return f"worker died: exit status {code}"
+
+
+def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args: tuple, task: Callable,
+             failed: Callable[[tuple, str], dict], timeout_s: float | None) -> Iterator[dict]:
+    """Run ``task(state, *args)`` for each ``(tag, args)`` of ``jobs`` on ``n_workers`` processes.
+
+    ``state = init(*init_args)`` once per worker. Yields each task's return value as it finishes, or
+    ``failed((tag, args), reason)`` for a case whose worker died or overran ``timeout_s`` +
+    :data:`HARD_GRACE_S`. ``jobs`` is consumed lazily, one case at a time as workers come free.
+    """
+    ctx = mp.get_context("spawn")       # a clean interpreter: no forked numba/BLAS threads
+    jobs = iter(jobs)
+    workers: list[_Worker] = []
+    exhausted = False
+    startup_failures = 0
+    queued: list = []
+
+    def next_job():
+        nonlocal exhausted
+        if queued:
+            return queued.pop()
+        if not exhausted:
+            try:
+                return next(jobs)
+            except StopIteration:
+                exhausted = True
+        return None
+
+    try:
+        for _ in range(n_workers):
+            workers.append(_Worker(ctx, init, init_args, task))
+        # the first job at once: whatever the job list does first (the parent loading the study)
+        # overlaps the workers' start-up instead of waiting for the first one to ask
+        if (job := next_job()) is not None:
+            queued.append(job)
+        while True:
+            while len(workers) < n_workers and (queued or not exhausted):    # at strength while work remains
+                workers.append(_Worker(ctx, init, init_args, task))
+            for w in workers:
+                if w.ready and w.job is None and (job := next_job()) is not None:
+                    w.job = job
+                    w.deadline = None if timeout_s is None else time.monotonic() + timeout_s + HARD_GRACE_S
+                    try:
+                        w.conn.send(job[1])
+                    except OSError:
+                        pass                     # its death shows on the sentinel
+            busy = [w for w in workers if w.job is not None]
+            if exhausted and not busy and not queued:
+                return
+            deadlines = [w.deadline for w in busy if w.deadline is not None]
+            timeout = None if not deadlines else max(0.0, min(deadlines) - time.monotonic())
+            ready = set(wait([w.conn for w in workers] + [w.proc.sentinel for w in workers], timeout=timeout))
+            for w in list(workers):
+                reason = None
+                if w.conn in ready:
+                    try:
+                        kind, value = w.conn.recv()
+                    except (EOFError, OSError):
+                        w.proc.join(5)
+                        reason = describe_exit(w.proc.exitcode)
+                    else:
+                        if kind == "ready":
+                            w.ready = True
+                        elif kind == "init_failed":
+                            raise PoolError(f"a sweep worker could not start: {value}")
+                        else:
+                            w.job, w.deadline = None, None
+                            yield value
+                        continue
+                elif w.proc.sentinel in ready:
+                    w.proc.join(5)
+                    reason = describe_exit(w.proc.exitcode)
+                elif w.deadline is not None and time.monotonic() >= w.deadline:
+                    reason = (f"timed out after {timeout_s:g} s of wall time: the model did not return, so its "
+                              "worker was stopped and replaced")
+                if reason is None:
+                    continue
+                w.kill()
+                workers.remove(w)
+                if not w.ready:
+                    startup_failures += 1
+                    if startup_failures >= STARTUP_FAILURES:
+                        raise PoolError(f"sweep workers die while starting ({reason})")
+                if w.job is not None:
+                    yield failed(w.job, reason)
+    finally:
+        for w in workers:               # idle workers leave on their own; the rest are stopped
+            try:
+                if w.job is None and w.ready:
+                    w.conn.send(None)
+            except OSError:
+                pass
+        t_end = time.monotonic() + 2.0
+        for w in workers:
+            w.proc.join(max(0.0, t_end - time.monotonic()) if w.job is None else 0.0)
+            w.kill()
