@@ -9,9 +9,9 @@ Rows:
 - ``run_study, N cases, W worker(s)``: N cases of the default 2-hour mission (default parameters but a
   4 x N/4 grid over ``pao.reservoir_mass`` and ``fuel.initial_mass``) through
   :func:`ttt_cli.study.runner.run_study`, each configuration in a fresh interpreter (so no warm kernels
-  or reused loky workers carry over from the previous row) into a fresh output folder with
+  or reused workers carry over from the previous row) into a fresh output folder with
   ``restart=True``. ``wall`` is run_study's own time (load + validate the parameters, run every case,
-  store them); with 1 worker joblib runs the cases in that process, with 2 it starts loky workers.
+  store them); the cases run in 1 or 2 worker processes of the sweep's own pool.
 - ``ttt sweep studies/<name>.toml``: the example studies through the command line (subprocess,
   ``--out`` into a fresh temporary folder, ``--restart``); ``wall`` is the whole command (interpreter,
   imports, cases, tables and plots), ``sweep`` the runner's time as the command reports it.
@@ -78,18 +78,6 @@ def _case_stats(store: Path) -> dict:
             "max_case_s": max(walls) if walls else float("nan")}
 
 
-def _timed_run_case(*args, **kwargs):
-    """run_case, plus when (wall clock) and in which process it ran: the gaps between one worker's
-    consecutive cases are the runner's own per-case cost in the worker (result pickling, handing over
-    the next case), measured directly."""
-    from ttt_cli.study import runner
-    start = time.time()
-    # in the benchmark's own process run_case is this wrapper; in a loky worker it is the original
-    rec = getattr(runner, "_untimed_run_case", runner.run_case)(*args, **kwargs)
-    rec["_span"] = (os.getpid(), start, time.time())
-    return rec
-
-
 def _gaps(spans: list) -> dict:
     by_pid: dict = {}
     for pid, start, end in spans:
@@ -104,10 +92,8 @@ def _gaps(spans: list) -> dict:
 
 def child(workers: int, n_cases: int, out: Path) -> None:
     """In a fresh interpreter: run the grid of ``n_cases`` with ``workers``; print its numbers as JSON."""
-    from ttt_cli.study import runner
     from ttt_cli.study.runner import run_study
     from ttt_cli.study.spec import parse_study
-    runner._untimed_run_case, runner.run_case = runner.run_case, _timed_run_case
     spans = []
     study = parse_study({"name": "sweep_benchmark", "method": "grid", "workers": workers, "metrics": METRICS,
                          "parameters": {k: {"levels": v} for k, v in grid(n_cases).items()}})
@@ -118,7 +104,8 @@ def child(workers: int, n_cases: int, out: Path) -> None:
         if kind == "start":
             marks["setup_s"] = now - t0
         else:
-            spans.append(rec.pop("_span"))
+            if "span" in rec:               # (worker pid, start, end); absent for a killed worker
+                spans.append(rec["span"])
             if "first_s" not in marks:
                 marks["first_s"] = now - t0
                 marks["first_case_s"] = rec["wall_s"]

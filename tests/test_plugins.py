@@ -144,20 +144,6 @@ def test_unknown_fluid_is_reported(template_copy):
         ttt_cli.load_params(template_copy)
 
 
-def test_local_plugin_models_work_in_two_worker_processes(template_copy):
-    from joblib import Parallel, delayed
-    set_rows(template_copy, "Pumps", {"pump.fuel.model": "test.double"})
-    p = _short(ttt_cli.load_params(template_copy, plugins=[HERE / "double_pump.py"]))
-    cases = [p.with_overrides({"fuel.initial_mass": m}) for m in (60000, 70000)]
-    out = Parallel(n_jobs=2, backend="loky")(delayed(_fuel_flow)(c) for c in cases)
-    serial = [_fuel_flow(c) for c in cases]
-    assert out == pytest.approx(serial)
-
-
-def _fuel_flow(params):
-    return float(ttt_cli.simulate(params).timeseries.fuel_pump_flow_kg_per_s.mean())
-
-
 def test_conformance_kit_on_builtins_and_example():
     from ttt_cli.core.fluids import BUILTIN_FLUIDS
     from ttt_cli.core.heat_exchanger import CounterflowHeatExchanger, HeatExchangerGeometry

@@ -43,10 +43,10 @@ def _module_from_path(path: Path):
     except BaseException:
         del sys.modules[name]
         raise
-    try:  # workers (loky/dask) must be able to unpickle models defined in a file that is not installed
+    try:  # Dask ships objects with cloudpickle: those of a file that is not installed travel by value
         import cloudpickle
         cloudpickle.register_pickle_by_value(module)
-    except Exception:  # pragma: no cover - cloudpickle is a joblib dependency
+    except Exception:  # pragma: no cover - cloudpickle comes with distributed (the Dask extra)
         pass
     return module
 

@@ -54,7 +54,7 @@ def run_case(params, case_id: int, key: str, overrides: dict, timeout_s=None) ->
     ``timeout_s`` is checked between solver steps (a clean failure that keeps the worker); a call that
     never returns is stopped from outside by the pool."""
     import ttt_cli
-    t0 = time.perf_counter()
+    t0, started = time.perf_counter(), time.time()
     rec = {"key": key, "case_id": case_id, "overrides": overrides, "warnings": []}
     try:
         p = params.with_overrides(overrides)
@@ -69,6 +69,7 @@ def run_case(params, case_id: int, key: str, overrides: dict, timeout_s=None) ->
         rec.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
     rec["wall_s"] = time.perf_counter() - t0
     rec["peak_rss_mb"] = peak_rss_mb()
+    rec["span"] = (os.getpid(), started, time.time())   # which worker, when: for timelines and benchmarks
     return rec
 
 
