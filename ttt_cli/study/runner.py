@@ -356,7 +356,7 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
 
         def submit(job):
             fut = client.submit(run_case, *job[1], pure=False, retries=0)
-            inflight[fut] = (job, None if timeout_s is None else time.monotonic() + timeout_s + 30.0)
+            inflight[fut] = (job, None if timeout_s is None else time.monotonic() + timeout_s + 10.0)
 
         while True:
             while len(inflight) < width:
@@ -378,7 +378,11 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
                     yield fut.result()
                 else:
                     exc = fut.exception()
-                    yield failed(job, f"{type(exc).__name__} on the Dask cluster: {exc}")
+                    if type(exc).__name__ == "KilledWorker":      # Dask retried it on other workers first
+                        yield failed(job, "worker died on the Dask cluster: every worker that ran this case "
+                                          "died (KilledWorker)")
+                    else:
+                        yield failed(job, f"{type(exc).__name__} on the Dask cluster: {str(exc)[:300]}")
             now = time.monotonic()
             for fut, (job, d) in list(inflight.items()):
                 if d is not None and now >= d:
