@@ -12,6 +12,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from . import __version__
+from .io.paths import make_out_dir
 
 console = Console(stderr=False, highlight=False)
 err_console = Console(stderr=True, highlight=False)
@@ -27,10 +28,10 @@ def handle_input_errors(fn):
         try:
             return fn(*args, **kwargs)
         except InputError as exc:
-            err_console.print(f"[bold red]error:[/] {exc.title} ({len(exc.problems)} problem"
-                              f"{'s' if len(exc.problems) != 1 else ''})")
-            for p in exc.problems:
-                err_console.print(f"  [red]•[/] {p}", soft_wrap=True)
+            from rich.markup import escape   # cell text like '[/x]' is shown, not read as markup
+            err_console.print(f"[bold red]error:[/] {escape(exc.title)} ({exc.count()})")
+            for line in exc.lines():
+                err_console.print(f"  [red]•[/] {escape(line)}", soft_wrap=True)
             sys.exit(2)
         except SimulationError as exc:
             err_console.print(f"[bold red]simulation failed:[/] {exc}")
@@ -80,6 +81,7 @@ def run(params_file, out_dir, unit_system, plugins, strict):
     path = _resolve_params_path(params_file)
     params = load_params(path, plugins=plugins)
     out = Path(out_dir) if out_dir else Path("reports") / f"run-{datetime.now():%Y%m%d-%H%M%S}"
+    make_out_dir(out)
     console.print(f"ttt {__version__}: simulating [bold]{path}[/]")
     _note_if_compiling()
     with Progress(TextColumn("mission time"), BarColumn(), TextColumn("{task.fields[clock]}"),

@@ -3,6 +3,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+# A hostile file can hold 200,000 bad rows or a 35,000-character cell: messages show the first
+# MAX_SHOWN problems, cell text cut to MAX_ECHO characters and any line to MAX_LINE.
+MAX_SHOWN = 50
+MAX_ECHO = 60
+MAX_LINE = 500
+
+
+def clip(value, limit: int = MAX_ECHO) -> str:
+    """``repr(value)`` for a message, cut to about ``limit`` characters (long text says how long it was)."""
+    if isinstance(value, str) and len(value) > limit:
+        return f"{value[:limit - 1] + '…'!r} ({len(value):,} characters)"
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
 
 @dataclass(frozen=True)
 class Problem:
@@ -41,10 +55,25 @@ class InputError(Exception):
         self.title = title
         super().__init__(self.render())
 
+    def count(self) -> str:
+        n = len(self.problems)
+        return f"{n:,} problem{'s' if n != 1 else ''}"
+
+    def lines(self, limit: int = MAX_SHOWN) -> list[str]:
+        """The first ``limit`` problems as text, then how many more there are."""
+        out = [shorten(str(p)) for p in self.problems[:limit]]
+        rest = len(self.problems) - limit
+        if rest > 0:
+            out.append(f"… and {rest:,} more problem{'s' if rest != 1 else ''}")
+        return out
+
     def render(self) -> str:
-        lines = [f"{self.title} ({len(self.problems)} problem{'s' if len(self.problems) != 1 else ''}):"]
-        lines += [f"  - {p}" for p in self.problems]
-        return "\n".join(lines)
+        return "\n".join([f"{self.title} ({self.count()}):"] + [f"  - {line}" for line in self.lines()])
+
+
+def shorten(text: str, limit: int = MAX_LINE) -> str:
+    """``text`` cut to ``limit`` characters, ending in an ellipsis when cut."""
+    return text if len(text) <= limit else text[:limit - 1] + "…"
 
 
 class ParameterError(InputError):

@@ -15,7 +15,7 @@ from typing import Any, Iterable, Mapping
 import numpy as np
 
 from . import units
-from .errors import ParameterError, Problem
+from .errors import ParameterError, Problem, clip
 from .schema import ColumnSpec, ParamSpec, Schema, TableSpec
 
 
@@ -49,21 +49,21 @@ def check_value(spec: ParamSpec | ColumnSpec, raw: Any, unit: str | None) -> tup
             return None, "is empty; expected a name" + _choices_hint(spec)
         text = str(raw).strip()
         if spec.choices is not None and text not in spec.choices:
-            return None, f"is {text!r}; expected one of {', '.join(spec.choices)}" + _close(text, spec.choices)
+            return None, f"is {clip(text)}; expected one of {', '.join(spec.choices)}" + _close(text, spec.choices)
         return text, None
     if raw is None or (isinstance(raw, str) and not raw.strip()):
         return None, f"is empty; expected a number in {spec.unit or 'the given unit'}"
     if isinstance(raw, bool):
-        return None, f"is {raw!r}; expected a number"
+        return None, f"is {clip(raw)}; expected a number"
     if isinstance(raw, str):
         try:
             raw = float(raw.strip())
         except ValueError:
-            return None, f"is {raw!r}, not a number"
+            return None, f"is {clip(raw)}, not a number"
     try:
         value = float(raw)
     except (TypeError, ValueError):
-        return None, f"is {raw!r}, not a number"
+        return None, f"is {clip(raw)}, not a number"
     if not math.isfinite(value):
         return None, f"is {value}, expected a finite number"
     if spec.kind == "int" and value != int(value):
@@ -259,7 +259,7 @@ def build_params(schema: Schema, raw_values: Mapping[str, tuple[Any, str | None,
         rows = raw_tables.get(tspec.sheet)
         if rows is None:
             continue
-        table = _build_table(tspec, rows, problems)
+        table = _build_table(tspec, rows, problems, file=source)
         if table is not None:
             tables[tspec.sheet] = table
     if problems:
@@ -271,7 +271,7 @@ def _at(where: Problem, message: str) -> Problem:
     return Problem(message, file=where.file, sheet=where.sheet, cell=where.cell, key=where.key)
 
 
-def _build_table(tspec: TableSpec, rows, problems: list[Problem]) -> Table | None:
+def _build_table(tspec: TableSpec, rows, problems: list[Problem], file: str | None = None) -> Table | None:
     n_before = len(problems)
     cols: dict[str, list] = {c.name: [] for c in tspec.columns}
     notes: list[str] = []
@@ -287,7 +287,8 @@ def _build_table(tspec: TableSpec, rows, problems: list[Problem]) -> Table | Non
             cols[c.name].append(si)
         notes.append(str(row.get("note", ("", None, None))[0] or ""))
     if len(rows) < tspec.min_rows:
-        problems.append(Problem(f"needs at least {tspec.min_rows} data rows, found {len(rows)}", sheet=tspec.sheet))
+        problems.append(Problem(f"needs at least {tspec.min_rows} data rows, found {len(rows)}", file=file,
+                                sheet=tspec.sheet))
     if tspec.key:  # checked even when other cells are bad: every problem in one pass
         _check_increasing(tspec, rows, cols, problems)
     if len(problems) > n_before:

@@ -73,6 +73,7 @@ from ttt_cli.core.constants import (
     RPM_RAD_S,
     US_GAL_M3,
 )
+from ttt_cli.core.errors import clip
 
 __all__ = [
     "DIMS_ORDER",
@@ -403,7 +404,12 @@ def parse_unit(expr: str) -> Unit:
     entry = _SYMBOLS.get(text)
     if entry is not None:  # fast path: a single symbol
         return Unit(entry[0], entry[1], entry[2], expr)
-    factor, offset, dims, lone = _Parser(expr, _tokenize(text, expr)).parse()
+    try:
+        factor, offset, dims, lone = _Parser(expr, _tokenize(text, expr)).parse()
+    except UnitError:
+        raise
+    except (RecursionError, OverflowError, ValueError) as exc:  # a hostile cell: '((((…', 'ft^-999', 5,000 digits
+        raise UnitError(f"invalid unit {clip(expr)}: cannot be evaluated ({type(exc).__name__})") from None
     if not (math.isfinite(factor) and factor > 0.0):
         raise UnitError(f"invalid unit {expr!r}: scale factor {factor!r} is not positive")
     return Unit(factor, offset if lone else 0.0, tuple(dims), expr)

@@ -8,27 +8,36 @@ not evaluated (a formula cell reads as its cached value, or as empty).
 from __future__ import annotations
 
 import hashlib
+import io
+import lzma
 import re
 import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from xml.etree.ElementTree import ParseError
 
+from defusedxml import DTDForbidden, EntitiesForbidden, ExternalReferenceForbidden
+from defusedxml.ElementTree import iterparse as safe_iterparse
 from openpyxl import Workbook, load_workbook
+from openpyxl.reader.excel import ExcelReader
 from openpyxl.styles import Alignment, Font, PatternFill
 from openpyxl.utils import get_column_letter
 from openpyxl.utils.exceptions import InvalidFileException
 from openpyxl.worksheet.datavalidation import DataValidation
 
 from ..core import units
-from ..core.errors import ParameterError, Problem
+from ..core.errors import MAX_SHOWN, ParameterError, Problem, clip, shorten
 from ..core.params import Params, build_params, suggest
 from ..core.schema import PARAM_COLUMNS, ParamSpec, Schema, TableSpec
 
 TEMPLATE_VERSION = 1
 INFO_SHEET = "Info"
 _HEADER_FILL = PatternFill("solid", fgColor="DDEBF7")
-_HEADER_RE = re.compile(r"^\s*([A-Za-z0-9_]+)\s*(?:[\(\[]\s*(.*?)\s*[\)\]])?\s*$")
+# matched against the stripped cell, with no two neighbouring repeats that can trade characters: linear
+# time (the former \s*(.*?)\s* form backtracked for a minute on a header holding 3,000 spaces)
+_HEADER_RE = re.compile(r"([A-Za-z0-9_]+)(?:\s*[\(\[](.*)[\)\]])?")
 
 
 # ----------------------------------------------------------------------------- writing
@@ -143,34 +152,173 @@ def read_params(path: str | Path, schema: Schema, schema_for=None) -> Params:
     if not path.exists():
         raise ParameterError([Problem("file does not exist; expected a .xlsx parameter workbook", file=fname)])
     if path.is_dir():
-        raise ParameterError([Problem("is a folder; expected a .xlsx parameter workbook", file=fname)])
-    data = path.read_bytes()
+        raise ParameterError([Problem("is a folder; expected the path of a .xlsx parameter workbook (`ttt init` "
+                                      "writes one to params/template.xlsx)", file=fname)])
     try:
-        wb = load_workbook(path, read_only=True, data_only=True)
-    except (zipfile.BadZipFile, InvalidFileException, KeyError, OSError, ValueError) as exc:
-        raise ParameterError([Problem(f"is not an Excel .xlsx workbook ({type(exc).__name__}: {exc})",
-                                      file=fname)]) from None
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ParameterError([Problem(f"cannot be read ({exc.strerror or exc}); expected a readable .xlsx "
+                                      f"parameter workbook", file=fname)]) from None
+    wb, problems, broken = _open_workbook(data, fname)
     try:
-        return _read(wb, fname, schema, hashlib.sha256(data).hexdigest(), schema_for)
+        return _read(wb, fname, schema, hashlib.sha256(data).hexdigest(), schema_for, problems, broken)
     finally:
         wb.close()
+
+
+# ----------------------------------------------------------------------------- damaged or hostile files
+_FIX = "re-save it from Excel as .xlsx, or start from a fresh template (`ttt init`)"
+_MAX_UNPACKED = 1 << 30   # a parameter workbook unpacks to a few MB; more is a zip bomb
+_ZIP_ERRORS = (zipfile.BadZipFile, zlib.error, lzma.LZMAError, EOFError, NotImplementedError, RuntimeError, OSError)
+# What openpyxl lets through from a damaged or hostile part: XML errors (ParseError is a SyntaxError,
+# defusedxml's refusals are ValueErrors), a missing part (KeyError), attribute values of the wrong
+# type, and the zip errors of a sheet it unpacks lazily.
+_UNREADABLE = _ZIP_ERRORS + (SyntaxError, ValueError, TypeError, KeyError, IndexError, AttributeError,
+                             InvalidFileException)
+
+
+def _file_error(fname: str, message: str) -> ParameterError:
+    return ParameterError([Problem(message, file=fname)])
+
+
+def _open_workbook(data: bytes, fname: str):
+    """``(workbook, problems, broken sheets)``: the workbook read-only with cached values, after every
+    zip part was unpacked once so that a damaged or missing part is named (its sheet where it is one)."""
+    if not data:
+        raise _file_error(fname, "is empty (0 bytes); expected a .xlsx parameter workbook (write one with "
+                                 "`ttt init`)")
+    if data[:8] == b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1":  # OLE2 container: legacy .xls, or any encrypted file
+        raise _file_error(fname, "is an old .xls or a password-protected workbook; expected an .xlsx "
+                                 "without password (save it from Excel as .xlsx, no password)")
+    damaged: dict[str, str] = {}
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as archive:
+            infos = archive.infolist()
+            unpacked = sum(i.file_size for i in infos)
+            if unpacked > _MAX_UNPACKED:
+                raise _file_error(fname, f"unpacks to {unpacked / 2**30:,.1f} GB; a parameter workbook holds a "
+                                         f"few MB, so ttt refuses it ({_FIX})")
+            for info in infos:
+                try:
+                    with archive.open(info) as part:
+                        while part.read(1 << 20):   # zipfile stops at the declared size and checks the CRC
+                            pass
+                except _ZIP_ERRORS as exc:
+                    damaged[info.filename] = _why(exc)
+    except (zipfile.BadZipFile, ValueError, EOFError, OSError):
+        raise _file_error(fname, f"is not an Excel .xlsx workbook (not a zip archive); {_FIX}") from None
+    reader = ExcelReader(io.BytesIO(data), read_only=True, data_only=True)
+    try:
+        reader.read()
+    except _UNREADABLE as exc:
+        problems = _open_failure(reader, damaged, fname, exc)
+        reader.archive.close()
+        raise ParameterError(problems) from None
+    problems: list[Problem] = []
+    broken: set[str] = set()
+    sheet_of = _sheet_parts(reader)
+    for member, sheet in sheet_of.items():
+        if member not in reader.valid_files:  # openpyxl drops such a sheet without a word
+            problems.append(Problem(f"is listed in the workbook but its part {member} is missing from the "
+                                    f"file; {_FIX}", file=fname, sheet=sheet))
+            broken.add(sheet)
+    for member, why in damaged.items():
+        problems.append(_part_problem(fname, member, why, sheet_of.get(member)))
+        if member in sheet_of:
+            broken.add(sheet_of[member])
+    return reader.wb, problems, broken
+
+
+def _sheet_parts(reader) -> dict[str, str]:
+    """zip part → sheet name, as far as the workbook part could be read."""
+    try:
+        return {rel.target: sheet.name for sheet, rel in reader.parser.find_sheets()}
+    except _UNREADABLE:
+        return {}
+
+
+def _part_problem(fname: str, member: str, why: str, sheet: str | None) -> Problem:
+    if sheet:
+        return Problem(f"cannot be read: its part {member} {why}; {_FIX}", file=fname, sheet=sheet)
+    return Problem(f"cannot be read: part {member} {why}; {_FIX}", file=fname)
+
+
+def _open_failure(reader, damaged: dict[str, str], fname: str, exc: BaseException) -> list[Problem]:
+    """The problems of a file openpyxl could not open. openpyxl does not say which part failed (it
+    also parses the start of every sheet while opening), so each XML part is parsed again, with
+    entities refused, to name it."""
+    sheet_of = _sheet_parts(reader)
+    if not damaged:
+        for member in reader.valid_files:
+            if member.endswith((".xml", ".rels")):
+                try:
+                    with reader.archive.open(member) as part:
+                        for _ in safe_iterparse(part):
+                            pass
+                except _UNREADABLE as part_exc:
+                    damaged[member] = _why(part_exc)
+    return ([_part_problem(fname, m, why, sheet_of.get(m)) for m, why in damaged.items()]
+            or [Problem(f"is not a readable .xlsx workbook: it {_why(exc)}; {_FIX}", file=fname)])
+
+
+def _why(exc: BaseException) -> str:
+    """What is wrong with a part, in words for whoever holds the file (follows "part X ...")."""
+    while exc.__cause__ is not None:   # openpyxl rewraps ValueErrors as "Unable to read workbook"
+        exc = exc.__cause__
+    text = shorten(str(exc), 200)
+    if isinstance(exc, EntitiesForbidden):
+        outside = f" (reading {clip(exc.sysid)})" if exc.sysid else ""
+        return (f"declares the XML entity {clip(exc.name)}{outside}, which ttt refuses (entities can expand to "
+                f"gigabytes or read other files; Excel never writes them)")
+    if isinstance(exc, ExternalReferenceForbidden):
+        return f"refers to the outside resource {clip(exc.sysid)}, which ttt refuses"
+    if isinstance(exc, DTDForbidden):
+        return "has a document type declaration, which ttt refuses (Excel never writes one)"
+    if isinstance(exc, ParseError):
+        return f"is malformed XML ({text})"
+    if isinstance(exc, KeyError):
+        return f"refers to a missing part ({shorten(str(exc.args[0] if exc.args else exc), 200)})"
+    if isinstance(exc, _ZIP_ERRORS):
+        return f"cannot be unpacked ({text})"
+    return f"cannot be understood ({type(exc).__name__}: {text})"
+
+
+def _rows(ws, fname: str, problems: list[Problem], broken: set[str], **kwargs):
+    """``ws.iter_rows(values_only=True, **kwargs)``; read-only sheets are unpacked and parsed while they
+    are iterated, so a damaged or hostile part ends its rows with one problem naming the sheet."""
+    it = None
+    while True:
+        try:
+            if it is None:
+                it = ws.iter_rows(values_only=True, **kwargs)
+            row = next(it)
+        except StopIteration:
+            return
+        except _UNREADABLE as exc:
+            problems.append(Problem(f"cannot be read: the sheet {_why(exc)}; {_FIX}", file=fname, sheet=ws.title))
+            broken.add(ws.title)
+            return
+        yield row
 
 
 def _cell_problem(fname, sheet, row, col, key=None) -> Problem:
     return Problem("", file=fname, sheet=sheet, cell=f"{get_column_letter(col)}{row}", key=key)
 
 
-def _read(wb, fname: str, schema: Schema, sha: str, schema_for=None) -> Params:
-    problems: list[Problem] = []
+def _read(wb, fname: str, schema: Schema, sha: str, schema_for=None, problems=None, broken=None) -> Params:
+    problems = list(problems or [])
+    broken = set(broken or ())    # sheets already reported unreadable: not read, nothing else said of them
     sheets = set(wb.sheetnames)
-    _check_info(wb, fname, problems)
+    _check_info(wb, fname, problems, broken)
     param_sheets = [s for s in schema.sheets if s not in {t.sheet for t in schema.tables}]
     rows = []
     for sheet in param_sheets:
+        if sheet in broken:
+            continue
         if sheet not in sheets:
             problems.append(Problem(f"missing sheet {sheet!r}{suggest(sheet, sheets)}", file=fname))
             continue
-        rows += _param_rows(wb[sheet], fname, problems)
+        rows += _param_rows(wb[sheet], fname, problems, broken)
     if schema_for is not None:  # second pass: the models named in the file may add parameters
         choices = {r.name: r.value for r in rows if r.name.endswith(".model")}
         schema, model_problems = schema_for(choices)
@@ -184,37 +332,42 @@ def _read(wb, fname: str, schema: Schema, sha: str, schema_for=None) -> Params:
     for r in rows:
         _check_param_row(r, fname, schema, raw_values, seen_at, problems)
     for spec in schema.params:
-        if spec.name not in raw_values and spec.sheet in sheets:
+        if spec.name not in raw_values and spec.sheet in sheets and spec.sheet not in broken:
             problems.append(Problem(f"missing parameter {spec.name!r} (expected a row with this name; "
                                     f"{spec.description}, unit {spec.unit or '-'})",
                                     file=fname, sheet=spec.sheet))
     raw_tables = {}
     for t in schema.tables:
+        if t.sheet in broken:
+            continue
         if t.sheet not in sheets:
             problems.append(Problem(f"missing sheet {t.sheet!r}{suggest(t.sheet, sheets)}", file=fname))
             continue
-        trows = _read_table_sheet(wb[t.sheet], fname, t, problems)
+        trows = _read_table_sheet(wb[t.sheet], fname, t, problems, broken)
         if trows is not None:
             raw_tables[t.sheet] = trows
     return build_params(schema, raw_values, raw_tables, source=fname, file_sha256=sha, problems=problems)
 
 
-def _check_info(wb, fname, problems) -> None:
+def _check_info(wb, fname, problems, broken) -> None:
+    if INFO_SHEET in broken:
+        return
     if INFO_SHEET not in wb.sheetnames:
         problems.append(Problem(f"missing sheet {INFO_SHEET!r} with the template_version cell", file=fname))
         return
-    for r, row in enumerate(wb[INFO_SHEET].iter_rows(min_row=1, max_row=20, max_col=2, values_only=True), 1):
+    rows = _rows(wb[INFO_SHEET], fname, problems, broken, min_row=1, max_row=20, max_col=2)
+    for r, row in enumerate(rows, 1):
         if row and row[0] == "template_version":
             if row[1] != TEMPLATE_VERSION:
-                problems.append(Problem(f"template_version is {row[1]!r}; this ttt reads version "
+                problems.append(Problem(f"template_version is {clip(row[1])}; this ttt reads version "
                                         f"{TEMPLATE_VERSION} (run `ttt init` for a fresh template)",
                                         file=fname, sheet=INFO_SHEET, cell=f"B{r}"))
             return
-    problems.append(Problem("no 'template_version' row found", file=fname, sheet=INFO_SHEET))
+    if INFO_SHEET not in broken:
+        problems.append(Problem("no 'template_version' row found", file=fname, sheet=INFO_SHEET))
 
 
-def _header_index(ws_rows, fname, sheet, expected: tuple[str, ...], problems) -> dict[str, int] | None:
-    header = next(ws_rows, None)
+def _header_index(header, fname, sheet, expected: tuple[str, ...], problems) -> dict[str, int] | None:
     found = {}
     for j, h in enumerate(header or (), start=1):
         if isinstance(h, str) and h.strip():
@@ -239,10 +392,13 @@ class _Row:
     unit_cell: str
 
 
-def _param_rows(ws, fname, problems) -> list[_Row]:
+def _param_rows(ws, fname, problems, broken) -> list[_Row]:
     """Every named row of a parameter sheet, unvalidated (blank and '#' rows skipped)."""
-    it = ws.iter_rows(values_only=True)
-    cols = _header_index(it, fname, ws.title, ("name", "value", "unit"), problems)
+    it = _rows(ws, fname, problems, broken)
+    header = next(it, None)
+    if ws.title in broken:
+        return []
+    cols = _header_index(header, fname, ws.title, ("name", "value", "unit"), problems)
     if cols is None:
         return []
     ci, cv, cu = cols["name"], cols["value"], cols["unit"]
@@ -261,8 +417,10 @@ def _param_rows(ws, fname, problems) -> list[_Row]:
 def _check_param_row(r: _Row, fname, schema: Schema, raw_values, seen_at, problems) -> None:
     where = Problem("", file=fname, sheet=r.sheet, cell=r.value_cell, key=r.name)
     if not schema.has(r.name):
-        problems.append(Problem(f"unknown parameter {r.name!r}{suggest(r.name, schema.param_names)}",
-                                file=fname, sheet=r.sheet, cell=r.name_cell))
+        # fuzzy matching costs ~3 ms a row (200,000 unknown rows took minutes): only for shown problems
+        hint = suggest(r.name, schema.param_names) if len(problems) < MAX_SHOWN else ""
+        problems.append(Problem(f"unknown parameter {clip(r.name)}{hint}", file=fname, sheet=r.sheet,
+                                cell=r.name_cell))
         return
     if r.name in raw_values:
         problems.append(Problem(f"parameter {r.name!r} appears twice (first at {seen_at[r.name]})",
@@ -281,16 +439,18 @@ def _check_param_row(r: _Row, fname, schema: Schema, raw_values, seen_at, proble
     raw_values[r.name] = (r.value, None if unit is None else str(unit), where)
 
 
-def _read_table_sheet(ws, fname, t: TableSpec, problems):
-    rows = ws.iter_rows(values_only=True)
+def _read_table_sheet(ws, fname, t: TableSpec, problems, broken):
+    rows = _rows(ws, fname, problems, broken)
     header = next(rows, None) or ()
+    if ws.title in broken:
+        return None
     col_of: dict[str, tuple[int, str | None]] = {}
     for j, h in enumerate(header, start=1):
         if not isinstance(h, str):
             continue
-        m = _HEADER_RE.match(h)
+        m = _HEADER_RE.fullmatch(h.strip())
         if m:
-            col_of[m.group(1).lower()] = (j, m.group(2))
+            col_of[m.group(1).lower()] = (j, None if m.group(2) is None else m.group(2).strip())
     missing = [c.name for c in t.columns if c.name not in col_of]
     if missing:
         expected = " | ".join(f"{c.name} ({c.unit})" if c.unit else c.name for c in t.columns)
@@ -324,7 +484,7 @@ def _read_table_sheet(ws, fname, t: TableSpec, problems):
         if note_col:
             rec["note"] = (row[note_col - 1], None, None)
         out.append(rec)
-    return out
+    return None if ws.title in broken else out   # part of a sheet is not a table to check
 
 
 # ----------------------------------------------------------------------------- comparison
