@@ -149,46 +149,80 @@ def init(directory, force):
 @click.argument("study_file", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None,
               help="output folder (default reports/<study name>/)")
-@click.option("--workers", type=int, default=None, help="worker processes (default: the study's, else 2)")
-@click.option("--backend", type=click.Choice(["loky", "dask"]), default="loky", show_default=True)
-@click.option("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://10.0.0.5:8786")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="worker processes (default: the study's, else 2; at most one per case)")
+@click.option("--backend", type=click.Choice(["local", "loky", "dask"]), default="local", show_default=True,
+              help="local worker processes, or a Dask cluster ('loky' is the old name of 'local')")
+@click.option("--scheduler", default=None, help="Dask scheduler address, e.g. tcp://10.0.0.5:8786 (with --backend dask)")
 @click.option("--restart", is_flag=True, help="discard stored cases and start over")
 @click.option("--retry-failed", is_flag=True, help="rerun only the failed cases")
 @click.option("--fail-fast", is_flag=True, help="stop at the first failed case")
+@click.option("--max-cases", type=click.IntRange(min=1), default=None,
+              help="allow a study larger than 100,000 cases (up to this many)")
 @PLUGIN_OPTION
 @handle_input_errors
-def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_failed, fail_fast, plugins):
-    """Run a grid or Sobol study; finished cases are stored as they finish, so a rerun resumes."""
-    from dataclasses import replace
+def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_failed, fail_fast, max_cases, plugins):
+    """Run a grid or Sobol study; finished cases are stored as they finish, so a rerun resumes.
+
+    Plugin code runs only from --plugin paths and installed packages: a study file may say which
+    plugins it needs, and the sweep stops with a message when one is not loaded."""
+    import os
     from rich.progress import MofNCompleteColumn, TimeRemainingColumn
+    from .core.errors import InputError, Problem
+    from .study.pool import PoolError
     from .study.report import write_study_outputs
-    from .study.runner import run_study
-    from .study.spec import load_study
-    study = load_study(study_file)
-    if plugins:
-        study = replace(study, plugins=study.plugins + tuple(plugins))
+    from .study.runner import MAX_CASES, run_study
+    from .study.spec import load_study_lenient
+    from .study.store import StudyLock
+    backend = "local" if backend == "loky" else backend
+    study, problems = load_study_lenient(study_file)
+    if scheduler is not None and backend != "dask":
+        problems.append(Problem("a scheduler address needs --backend dask", key=f"--scheduler {scheduler}"))
+    if study is None:
+        raise InputError(problems, "invalid study")
+    if problems:                # with the workbook's problems too, before any folder is made
+        from .study.runner import prepare
+        prepare(study, plugins, problems)
     out = Path(out_dir) if out_dir else Path("reports") / study.name
-    if backend == "loky":       # a Dask cluster's workers compile (or not) on their own machines
-        _note_if_compiling()
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("failed: [red]{task.fields[failed]}[/]"), TimeElapsedColumn(),
-                  TextColumn("ETA"), TimeRemainingColumn(), console=console) as bar:
-        task = bar.add_task(f"study {study.name}", total=None, failed=0)
-
-        def progress(kind, outcome, rec=None):
-            if kind == "start":
-                if outcome.resumed:
-                    console.print(f"resuming: {outcome.skipped} of {outcome.total} cases already stored in "
-                                  f"{outcome.store_path}")
-                bar.update(task, total=outcome.total - outcome.skipped, completed=0)
-            else:
-                bar.update(task, advance=1, failed=outcome.failed)
-
-        outcome = run_study(study, out, workers=workers, backend=backend, scheduler=scheduler, restart=restart,
-                            retry_failed=retry_failed, fail_fast=fail_fast, progress=progress)
-    files, notes = write_study_outputs(study, out)
     n_workers = workers or study.workers
-    where = "the Dask cluster" if backend == "dask" else f"{n_workers} worker{'s' if n_workers > 1 else ''}"
+    cpus = os.cpu_count() or 1
+    if backend == "local" and n_workers > cpus:
+        console.print(f"[yellow]warning:[/] {n_workers} workers on a machine with {cpus} CPUs: cases will compete "
+                      "for them (at most one worker per case is started)")
+    if backend == "local" and not problems:    # a Dask cluster's workers compile (or not) on their own machines
+        _note_if_compiling()
+    with StudyLock(out):        # held from the first case to the last output file
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                      TextColumn("failed: [red]{task.fields[failed]}[/]"), TimeElapsedColumn(),
+                      TextColumn("ETA"), TimeRemainingColumn(), console=console) as bar:
+            task = bar.add_task(f"study {study.name}", total=None, failed=0)
+
+            def progress(kind, outcome, rec=None):
+                if kind == "start":
+                    if outcome.resumed:
+                        console.print(f"resuming: {outcome.skipped} of {outcome.total} cases already stored in "
+                                      f"{outcome.store_path}")
+                    bar.update(task, total=outcome.total - outcome.skipped, completed=0)
+                else:
+                    bar.update(task, advance=1, failed=outcome.failed)
+
+            try:
+                outcome = run_study(study, out, plugins=plugins, workers=n_workers, backend=backend,
+                                    scheduler=scheduler, restart=restart, retry_failed=retry_failed,
+                                    fail_fast=fail_fast, max_cases=max_cases or MAX_CASES, study_problems=problems,
+                                    progress=progress)
+            except KeyboardInterrupt:
+                bar.stop()
+                err_console.print(f"[yellow]interrupted:[/] every finished case is stored in {out / 'cases.sqlite'}; "
+                                  "run the same command again to resume")
+                sys.exit(130)
+            except PoolError as exc:
+                bar.stop()
+                err_console.print(f"[bold red]sweep stopped:[/] {exc}")
+                sys.exit(1)
+        files, notes = write_study_outputs(study, out)
+    where = "the Dask cluster" if backend == "dask" else \
+        f"{outcome.workers} worker{'s' if outcome.workers != 1 else ''}"
     rate = f" ({outcome.ran / outcome.wall_s * 60:.0f} cases/min on {where})" if outcome.ran and outcome.wall_s > 0 else ""
     console.print(f"{outcome.total} cases: {outcome.ran} run now, {outcome.skipped} reused, "
                   f"{outcome.failed} failed; {outcome.wall_s:.1f} s wall{rate}")
@@ -196,6 +230,14 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         console.print(f"[yellow]{n}[/]")
     for f in outcome.failures[:10]:
         console.print(f"[red]case {f['case_id']} failed:[/] {f['error']}")
+    if len(outcome.failures) > 10:
+        console.print(f"[red]... and {len(outcome.failures) - 10} more failed cases (see cases.csv)[/]")
+    if outcome.warned:
+        console.print(f"[yellow]{len(outcome.warned)} case(s) warned[/] (the Warnings sheet of summary.xlsx lists "
+                      "them all):")
+        for r in outcome.warned[:5]:
+            console.print(f"  [yellow]case {r['case_id']}:[/] {r['warnings'][0]}"
+                          + (f" (+{len(r['warnings']) - 1} more)" if len(r["warnings"]) > 1 else ""))
     for f in files:
         console.print(f"wrote {f}")
     if outcome.failed:
