@@ -14,9 +14,9 @@ Public API::
 __version__ = "0.1.0"
 
 from .api import bundled_template, load_params, simulate  # noqa: E402
-from .core.errors import InputError, ParameterError, SimulationError  # noqa: E402
+from .core.errors import InputError, ModelError, ParameterError, SimulationError  # noqa: E402
 from .core.params import Params  # noqa: E402
 from .core.results import Result  # noqa: E402
 
 __all__ = ["__version__", "load_params", "simulate", "bundled_template", "Params", "Result",
-           "InputError", "ParameterError", "SimulationError"]
+           "InputError", "ParameterError", "SimulationError", "ModelError"]

@@ -62,12 +62,30 @@ def build_model(params: Params):
 
 
 def simulate(params: Params, progress: Callable[[float, float], None] | None = None) -> Result:
-    """Fly the mission with ``params``; ``progress(t_s, t_end_s)`` is called after every solver step."""
+    """Fly the mission with ``params``; ``progress(t_s, t_end_s)`` is called after every solver step.
+
+    Raises :class:`~ttt_cli.core.errors.SimulationError` when the mission cannot be flown —
+    :class:`~ttt_cli.core.errors.ModelError` when a plugin model raised or returned NaN/inf — with
+    ``result`` holding the run up to the failure (its metadata says what failed).
+    """
     wall0 = time.perf_counter()
+    from .core.errors import SimulationError
     from .core.limits import limit_specs_from_table
     model = build_model(params)
-    result = model.run(progress)
+    try:
+        result = model.run(progress)
+    except SimulationError as exc:
+        if exc.result is not None:
+            try:
+                _add_run_metadata(exc.result, params, wall0)
+            except Exception:  # noqa: BLE001 - the partial record must never hide the failure itself
+                pass
+        raise
     result.limits = result.evaluate_limits(limit_specs_from_table(params.table("Limits")))
+    return _add_run_metadata(result, params, wall0)
+
+
+def _add_run_metadata(result: Result, params: Params, wall0: float) -> Result:
     result.metadata.update({
         "ttt_version": __version__,
         "python": sys.version.split()[0],

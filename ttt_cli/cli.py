@@ -73,11 +73,14 @@ PLUGIN_OPTION = click.option("--plugin", "plugins", multiple=True, type=click.Pa
 @click.option("--units", "unit_system", type=click.Choice(["us", "si"]), default="us", show_default=True,
               help="units of the written time series")
 @click.option("--strict", is_flag=True, help="exit with status 1 when a thermal limit fails (for automation)")
+@click.option("--traceback", "show_traceback", is_flag=True,
+              help="when the simulation fails, also print the Python traceback (for plugin authors)")
 @PLUGIN_OPTION
 @handle_input_errors
-def run(params_file, out_dir, unit_system, plugins, strict):
+def run(params_file, out_dir, unit_system, plugins, strict, show_traceback):
     """Simulate the mission from PARAMS_FILE (default params/template.xlsx, else the bundled one)."""
     from .api import load_params, simulate
+    from .core.errors import SimulationError
     path = _resolve_params_path(params_file)
     params = load_params(path, plugins=plugins)
     out = Path(out_dir) if out_dir else Path("reports") / f"run-{datetime.now():%Y%m%d-%H%M%S}"
@@ -95,7 +98,12 @@ def run(params_file, out_dir, unit_system, plugins, strict):
                 shown[0] = t_s
                 bar.update(task, completed=t_s / t_end_s, clock=f"{t_s / 60:6.1f} / {t_end_s / 60:.1f} min")
 
-        result = simulate(params, progress)
+        try:
+            result, failure = simulate(params, progress), None
+        except SimulationError as exc:
+            failure = exc
+    if failure is not None:
+        _simulation_failed(failure, params, out, unit_system, show_traceback)
     from .report import limits_table, verdict, write_run_outputs
     files = write_run_outputs(result, params, out, unit_system)
     _print_summary(result, unit_system)
@@ -106,6 +114,27 @@ def run(params_file, out_dir, unit_system, plugins, strict):
     console.print(f"wrote {len(files)} files to [bold]{out}[/]")
     if strict and not result.passed:
         sys.exit(1)
+
+
+def _simulation_failed(exc, params, out: Path, unit_system: str, show_traceback: bool) -> None:
+    """A mission that could not be flown: one line naming what failed (the traceback on request),
+    the run up to the failure written to ``out``, exit status 1."""
+    import traceback
+    from rich.text import Text
+    from .report.run_report import write_failed_run
+    if show_traceback:
+        traceback.print_exception(exc, file=sys.stderr)
+        sys.stderr.flush()
+    written, problems = write_failed_run(exc.result, params, out, unit_system, exc)
+    # Text, not markup: the message quotes plugin text; soft_wrap: it stays one line in any terminal
+    err_console.print(Text.assemble(("simulation failed: ", "bold red"), str(exc)), soft_wrap=True)
+    if written:
+        t = exc.result.columns.get("time_s") if exc.result is not None else None
+        upto = f" up to {t[-1] / 60:.1f} min" if t is not None and t.size else ""
+        console.print(Text(f"wrote the run{upto} ({', '.join(p.name for p in written)}) to {out}"), soft_wrap=True)
+    for p in problems:
+        err_console.print(Text(f"warning: could not write {p}"), soft_wrap=True)
+    sys.exit(1)
 
 
 @main.command()

@@ -27,6 +27,15 @@ MAX_FACTOR = 10
 EPS = np.finfo(float).eps
 
 
+class NonFiniteMatrix(ValueError):
+    """The Newton matrix holds NaN or inf (scipy's lu_factor check); ``rows`` marks the states whose
+    Jacobian rows are not finite, so the caller can name them."""
+
+    def __init__(self, A):
+        super().__init__("array must not contain infs or NaNs")
+        self.rows = ~np.isfinite(A).all(axis=1)
+
+
 def norm(x):
     """RMS norm: ``np.linalg.norm(x) / sqrt(n)`` with the same operations (sqrt of x.x) without its
     wrapper (~3 us a call, ~7,000 calls a mission)."""
@@ -188,7 +197,7 @@ class BDF:
             def lu(A):
                 self.nlu += 1
                 if not np.isfinite(A).all():
-                    raise ValueError("array must not contain infs or NaNs")
+                    raise NonFiniteMatrix(A)
                 lu_, piv, info = dgetrf(A, overwrite_a=True)
                 if info < 0:
                     raise ValueError(f"illegal value in {-info}th argument of internal getrf (lu_factor)")

@@ -84,4 +84,67 @@ class ParameterError(InputError):
 
 
 class SimulationError(RuntimeError):
-    """The solver failed (step size collapsed, non-finite state)."""
+    """The mission could not be flown: the solver failed (step size collapsed, non-finite state) or a
+    model did (:class:`ModelError`).
+
+    ``t_s`` is the mission time of the failure when known, ``states`` the states found non-finite;
+    ``result`` (set by the core) is the run up to the failure, which ``ttt run`` still writes out.
+    """
+
+    t_s: float | None = None
+    states: tuple[str, ...] = ()
+    result = None      # Result up to the failure time (or None)
+    partial = None     # (times, states) on the output grid before the failure, set by the solver
+
+    def __init__(self, message: str = "", t_s: float | None = None, states=()):
+        super().__init__(message)
+        self.t_s = None if t_s is None else float(t_s)
+        self.states = tuple(states)
+
+    def record(self) -> dict:
+        """The failure as JSON-ready fields (``run.json``'s ``error``)."""
+        return {"type": type(self).__name__, "message": str(self), "t_s": self.t_s, "states": list(self.states)}
+
+    def __reduce__(self):
+        # the partial run stays behind when an exception is pickled: text and fields are what travel
+        state = {k: v for k, v in self.__dict__.items() if k not in ("result", "partial")}
+        return type(self), self.args, state
+
+
+def _at_mission_time(t_s: float | None) -> str:
+    return "at an unknown mission time" if t_s is None else f"at mission time {t_s:.1f} s ({t_s / 60.0:.1f} min)"
+
+
+class ModelError(SimulationError):
+    """A plugin model raised, or returned a non-finite value from finite inputs.
+
+    ``plugin`` and ``model`` name who registered it and under what name, ``instance`` where the
+    aircraft uses it (``pump.fuel``), ``method`` the protocol method that failed, ``t_s`` the mission
+    time, ``output`` which returned value was NaN or inf (``value``; None when the model raised) and
+    ``error`` the exception (``Type: message``) when it raised. ``str()`` is one self-contained line.
+    """
+
+    def __init__(self, plugin: str, model: str, instance: str, method: str, t_s: float | None = None,
+                 output: str | None = None, error: str | None = None, value: str = "NaN",
+                 phase: str | None = None):
+        super().__init__("", t_s)
+        self.plugin, self.model, self.instance, self.method = plugin, model, instance, method
+        self.output, self.error, self.value, self.phase = output, error, value, phase
+
+    def __str__(self) -> str:
+        what = f"raised {self.error}" if self.output is None else f"returned {self.value} in {self.output}"
+        when = _at_mission_time(self.t_s) + (" while settling the initial state" if self.phase == "settle" else "")
+        return f"plugin {self.plugin!r} model {self.model!r} ({self.instance}).{self.method} {what} {when}"
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({str(self)!r})"
+
+    def __reduce__(self):
+        cls, _, state = super().__reduce__()
+        return cls, (self.plugin, self.model, self.instance, self.method, self.t_s, self.output, self.error,
+                     self.value, self.phase), state
+
+    def record(self) -> dict:
+        return {**super().record(), "plugin": self.plugin, "model": self.model, "instance": self.instance,
+                "method": self.method, "output": self.output, "value": None if self.output is None else self.value,
+                "error": self.error, "phase": self.phase}

@@ -16,7 +16,7 @@ from dataclasses import dataclass, asdict
 from typing import Callable
 
 import numpy as np
-from .bdf import BDF
+from .bdf import BDF, NonFiniteMatrix
 from .errors import SimulationError
 
 
@@ -117,12 +117,14 @@ class GroupedJacobian:
             self.group_of_col[cols] = g
         self.shape = pattern.shape
         self.n_evals = 0
+        self.t_last = None   # time of the latest evaluation: where a non-finite Newton matrix came from
         # small systems: a dense matrix (LAPACK LU) is cheaper than scipy's sparse arithmetic + SuperLU;
         # the sparsity still cuts the finite-difference cost to one call of (groups + 1) columns
         self.dense = pattern.shape[0] <= DENSE_MAX_STATES
 
     def __call__(self, t, y):
         self.n_evals += 1
+        self.t_last = t
         f0, F, h = _fd_columns(self.fun, t, y, self.scales, self.groups)
         g = self.group_of_col[self.cols]
         vals = (F[self.rows, g] - f0[self.rows]) / h[self.cols]
@@ -134,42 +136,77 @@ class GroupedJacobian:
         return csc_matrix((vals, (self.rows, self.cols)), shape=self.shape)
 
 
+def _at(where: str, t: float) -> str:
+    return f"at {where} {t:.1f} s ({t / 60.0:.1f} min)"
+
+
+def _which(mask, names, limit: int = 6) -> tuple[list[str], str]:
+    """The states ``mask`` marks, as a list and as text for a one-line message."""
+    idx = np.flatnonzero(mask)
+    found = [names[i] if names is not None and i < len(names) else f"state {i}" for i in idx]
+    text = ", ".join(found[:limit]) + (f" and {len(found) - limit} more" if len(found) > limit else "")
+    return found, text or "unknown states"
+
+
 def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
               settings: SolverSettings = SolverSettings(),
-              progress: Callable[[float], None] | None = None) -> tuple[np.ndarray, np.ndarray, SolverStats]:
+              progress: Callable[[float], None] | None = None, names=None,
+              where: str = "mission time") -> tuple[np.ndarray, np.ndarray, SolverStats]:
     """Integrate dy/dt = fun(t, y) from 0 to ``t_end_s``; return (t grid, states (n, m), stats).
 
     ``fun`` must accept ``y`` of shape (n,) or (n, k) and return the same shape.
     ``scales`` gives each state's typical magnitude (absolute tolerance and probe sizes).
+    ``names`` (the state names) and ``where`` (what the time is) make failure messages specific. A
+    failure raises :class:`SimulationError` with ``partial`` = (grid times, states) solved so far.
     """
     wall0 = time.perf_counter()
     y0 = np.asarray(y0, float)
     scales = np.asarray(scales, float)
-    pattern = detect_sparsity(fun, 0.0, y0, scales)
-    jac = GroupedJacobian(fun, pattern, scales)
-    n_probe_evals = 5
-    solver = BDF(fun, 0.0, y0, t_end_s, max_step=settings.max_step_s, rtol=settings.rtol,
-                 atol=settings.atol_scale * scales, jac=jac, vectorized=True,
-                 first_step=settings.first_step_s)
     n_out = int(np.floor(t_end_s / settings.output_step_s + 1e-9)) + 1
     t_grid = np.arange(n_out) * settings.output_step_s
     Y = np.empty((y0.size, n_out))
     Y[:, 0] = y0
     filled = 1
     n_steps = 0
-    while solver.status == "running":
-        msg = solver.step()
-        if solver.status == "failed":
-            raise SimulationError(f"solver failed at t = {solver.t:.3f} s: {msg}")
-        n_steps += 1
-        if not np.all(np.isfinite(solver.y)):
-            raise SimulationError(f"non-finite state at t = {solver.t:.3f} s")
-        hi = np.searchsorted(t_grid, solver.t, side="right")
-        if hi > filled:
-            Y[:, filled:hi] = solver.dense_output()(t_grid[filled:hi])
-            filled = hi
-        if progress is not None:
-            progress(solver.t)
+    jac = solver = None
+    try:
+        if not np.isfinite(y0).all():
+            found, text = _which(~np.isfinite(y0), names)
+            raise SimulationError(f"non-finite initial state {_at(where, 0.0)}: {text}", 0.0, found)
+        pattern = detect_sparsity(fun, 0.0, y0, scales)
+        jac = GroupedJacobian(fun, pattern, scales)
+        n_probe_evals = 5
+        solver = BDF(fun, 0.0, y0, t_end_s, max_step=settings.max_step_s, rtol=settings.rtol,
+                     atol=settings.atol_scale * scales, jac=jac, vectorized=True,
+                     first_step=settings.first_step_s)
+        if not np.isfinite(solver.D[1]).all():     # f(0, y0): BDF would only fail later, less clearly
+            found, text = _which(~np.isfinite(solver.D[1]), names)
+            raise SimulationError(f"non-finite derivatives {_at(where, 0.0)} of {text}", 0.0, found)
+        while solver.status == "running":
+            msg = solver.step()
+            if solver.status == "failed":
+                raise SimulationError(f"solver failed {_at(where, solver.t)}: {msg}", solver.t)
+            n_steps += 1
+            if not np.all(np.isfinite(solver.y)):
+                found, text = _which(~np.isfinite(solver.y), names)
+                raise SimulationError(f"non-finite state {_at(where, solver.t)}: {text}", solver.t, found)
+            hi = np.searchsorted(t_grid, solver.t, side="right")
+            if hi > filled:
+                Y[:, filled:hi] = solver.dense_output()(t_grid[filled:hi])
+                filled = hi
+            if progress is not None:
+                progress(solver.t)
+    except (SimulationError, NonFiniteMatrix) as exc:
+        err = exc
+        if isinstance(exc, NonFiniteMatrix):   # a NaN/inf Jacobian (bdf's LU check): name its rows and time
+            t = jac.t_last if jac is not None and jac.t_last is not None else (solver.t if solver else 0.0)
+            found, text = _which(exc.rows, names)
+            err = SimulationError(f"non-finite derivatives {_at(where, float(t))} of {text}", float(t), found)
+        if err.partial is None:
+            err.partial = (t_grid[:filled].copy(), Y[:, :filled].copy())
+        if err is exc:
+            raise
+        raise err from exc
     if filled < n_out:  # t_end not on the grid's last point: it is, by construction, but be safe
         Y[:, filled:] = solver.y[:, None]
     stats = SolverStats("BDF", y0.size, n_steps, solver.nfev + jac.n_evals + n_probe_evals, jac.n_evals,

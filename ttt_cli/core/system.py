@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from .channels import CORE_CHANNELS, TMS_CHANNELS, Channel, hx_channels
+from .errors import ModelError, SimulationError
+from .faults import FaultMonitor
 from .mission import Mission
 from .params import Params
 from .results import Result
@@ -176,14 +178,17 @@ class AircraftModel:
                           pump_maps, turbo_maps)
         factory = models
         self.params = params
+        # shared by the plugin models' guards: the time to report a fault at, faults the solver may retry
+        self.monitor = FaultMonitor()
+        mon = self.monitor
         self.flight = FlightSubsystem(params)
-        self.propulsion = PropulsionSubsystem(params, factory.build(params, "engine"))
+        self.propulsion = PropulsionSubsystem(params, factory.build(params, "engine", monitor=mon))
         self.propulsion._flight = self.flight.mission
         n_eng = self.propulsion.count
         pmaps = pump_maps(params)
         fuel, oil, pao = (factory.fluid(params[k]) for k in ("fuel.fluid", "oil.fluid", "pao.fluid"))
         air = factory.fluid("air")
-        pumps = {k: factory.build(params, f"pump.{k}", pmaps) for k in ("fuel", "oil", "pao")}
+        pumps = {k: factory.build(params, f"pump.{k}", pmaps, monitor=mon) for k in ("fuel", "oil", "pao")}
         self.fuel = FuelSystem(params, fuel, pumps, n_eng)
         self.oil = OilLoop(params, oil, pumps, n_eng)
         self.pao = PaoLoop(params, pao, pumps)
@@ -191,7 +196,7 @@ class AircraftModel:
         init = {"pao_fuel": params["pao.initial_temp"], "oil_fuel": params["fuel.initial_temp"],
                 "pao_air": params["pao.initial_temp"], "loop_fan": 320.0}
         counts = {"oil_fuel": n_eng}
-        self.hx_blocks = tuple(HeatExchangerBlock(name, factory.build(params, f"hx.{name}"), init[name],
+        self.hx_blocks = tuple(HeatExchangerBlock(name, factory.build(params, f"hx.{name}", monitor=mon), init[name],
                                                   counts.get(name, 1)) for name in HX_NAMES)
         # derivative phase in causal order; publish phase runs in reverse (exchanger outlets first)
         self.heat_loads = HeatLoads(params)
@@ -225,6 +230,7 @@ class AircraftModel:
 
     def evaluate(self, t, y):
         """(dy/dt, bus of signals) at time(s) t for state(s) y of shape (n,) or (n, k)."""
+        self.monitor.t = t
         bus: dict = {"hx_in": {}, "hx_out": {}, "ledger": {}, "hx_out_count": self._hx_counts,
                      "lca_setpoint": self._lca_setpoint}
         xs = [y[self.slices[s.name]] for s in self.subsystems]
@@ -267,25 +273,97 @@ class AircraftModel:
 
         settings = SolverSettings(rtol=self.settings.rtol, atol_scale=self.settings.atol_scale,
                                   max_step_s=self.settle_time_s, output_step_s=self.settle_time_s)
-        _, Y, stats = integrate(fun, y0, self.settle_time_s, scales, settings)
+        self.monitor.phase = "settle"
+        try:
+            _, Y, stats = self._integrate(fun, y0, self.settle_time_s, scales, settings, where="settle time")
+        except SimulationError as exc:
+            exc.partial, exc.t_s = None, 0.0    # settle-time samples are no mission time series
+            raise
+        finally:
+            self.monitor.phase = None
         return Y[:, -1].copy(), stats.as_dict()
+
+    def _integrate(self, fun, y0, t_end, scales, settings, progress=None, where="mission time"):
+        """:func:`integrate`, with the plugin models' non-finite outputs held back while the solver may
+        still recover (a smaller step), and reported instead of the solver's message when it cannot."""
+        names = [st.name for st in self.state_specs]
+        mon = self.monitor
+        if not mon.active:
+            return integrate(fun, y0, t_end, scales, settings, progress, names, where)
+
+        def accepted(t):
+            mon.pending = None
+            if progress is not None:
+                progress(t)
+
+        mon.defer = True
+        try:
+            return integrate(fun, y0, t_end, scales, settings, accepted, names, where)
+        except SimulationError as exc:
+            fault = mon.pending
+            if fault is None or isinstance(exc, ModelError):
+                raise
+            fault.partial = exc.partial
+            raise fault from exc
+        finally:
+            mon.defer, mon.pending = False, None
 
     def run(self, progress=None) -> Result:
         t_end = self.flight.mission.duration_s
         scales = np.array([st.scale for st in self.state_specs])
-        y0, settle_stats = self._settled_initial_state(scales)
-        cb = None if progress is None else (lambda t: progress(t, t_end))
-        t_grid, Y, stats = integrate(self.rhs, y0, t_end, scales, self.settings, cb)
+        t_grid = Y = None
+        try:
+            y0, settle_stats = self._settled_initial_state(scales)
+            cb = None if progress is None else (lambda t: progress(t, t_end))
+            t_grid, Y, stats = self._integrate(self.rhs, y0, t_end, scales, self.settings, cb)
+            ts, dY, bus = self._sample(t_grid, Y)
+            meta = {"solver": stats.as_dict(), "settle_solver": settle_stats,
+                    "states": [st.name for st in self.state_specs],
+                    "energy_ledger": self._ledger(t_grid, Y, dY, bus),
+                    "warnings": self._warnings(ts, bus)}
+        except SimulationError as exc:
+            if exc.result is None:
+                try:
+                    exc.result = self._partial_result(exc, t_grid, Y)
+                except Exception:  # noqa: BLE001 - the partial record must never hide the failure itself
+                    pass
+            raise
+        return Result(ts, self.channels, meta)
+
+    def _sample(self, t_grid, Y):
+        """The output channels on the grid: (SI columns, dY, bus)."""
         dY, bus = self.evaluate(t_grid, Y)
         data = {"time_s": t_grid}
         for c in self.channels:
             data[c.name("si")] = np.broadcast_to(np.asarray(bus[c.base], float), t_grid.shape).copy()
-        ts = data
-        meta = {"solver": stats.as_dict(), "settle_solver": settle_stats,
-                "states": [st.name for st in self.state_specs],
-                "energy_ledger": self._ledger(t_grid, Y, dY, bus),
-                "warnings": self._warnings(ts, bus)}
-        return Result(ts, self.channels, meta)
+        return data, dY, bus
+
+    def _partial_result(self, exc: SimulationError, t_grid, Y) -> Result:
+        """The run up to the failure, for the run folder: the output channels where they can still be
+        computed, else the raw states."""
+        if exc.partial is not None:
+            t, Yp = exc.partial
+        elif t_grid is not None and exc.t_s is not None:     # failed while sampling the finished run
+            keep = t_grid < exc.t_s
+            t, Yp = t_grid[keep], Y[:, keep]
+        elif t_grid is not None:
+            t, Yp = t_grid, Y
+        else:
+            t, Yp = np.empty(0), np.empty((self.n_states, 0))
+        specs = self.state_specs
+        meta = {"states": [st.name for st in specs], "error": exc.record(), "partial": True, "warnings": []}
+        if t.size:
+            try:
+                return Result(self._sample(t, Yp)[0], self.channels, meta)
+            except Exception:   # noqa: BLE001 - the model that failed may fail again here: keep the states
+                pass
+        cols = {"time_s": t}
+        chans = []
+        for i, st in enumerate(specs):
+            suffix = "" if st.unit == "-" else st.unit.replace("/", "_per_")
+            chans.append(Channel(st.name, suffix, suffix, st.description))
+            cols[chans[-1].name("si")] = Yp[i]
+        return Result(cols, tuple(chans), meta)
 
     def _ledger(self, t, Y, dY, bus) -> dict:
         """Mission energy totals (MJ) and the closure error; plus the stored energy recomputed from the

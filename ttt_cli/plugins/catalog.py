@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from ..core.errors import InputError, Problem
 from ..core.schema import ParamSpec, Schema
+from .guard import GuardedModel, needs_guard
 from .registry import ModelContext, Registry
 
 KIND_OF_SECTION = {"hx": "heat_exchanger", "pump": "pump", "engine": "engine"}
@@ -25,18 +26,23 @@ class ModelCatalog:
     def fluid(self, name: str):
         return ModelContext("", {}, None, self.registry.fluids).fluid(name)
 
-    def build(self, params, prefix: str, maps=None):
-        """The model named in ``<prefix>.model`` for that instance."""
+    def build(self, params, prefix: str, maps=None, monitor=None):
+        """The model named in ``<prefix>.model`` for that instance. With a
+        :class:`~ttt_cli.core.faults.FaultMonitor`, a plugin's model comes behind a guard that turns
+        its exceptions and non-finite outputs into :class:`~ttt_cli.core.errors.ModelError`."""
         name = params[f"{prefix}.model"]
         spec = self.registry.model(kind_of(prefix + ".model"), name, where=f"{prefix}.model")
         ctx = ModelContext(prefix, params.section(prefix), params, self.registry.fluids, maps or {})
         try:
-            return spec.factory(ctx)
+            model = spec.factory(ctx)
         except InputError:
             raise
         except Exception as exc:
             raise InputError([Problem(f"model {name!r} (plugin {spec.plugin!r}) failed to build: "
                                       f"{type(exc).__name__}: {exc}", key=prefix)], "plugin model failed") from exc
+        if monitor is not None and needs_guard(spec, model):
+            model = GuardedModel(model, spec.kind, spec.plugin, spec.name, prefix, monitor)
+        return model
 
     def schema_for(self, base: Schema, choices: dict[str, str]) -> tuple[Schema, list[Problem]]:
         """``base`` plus the extra parameters of the models named in ``choices`` (``x.model`` → name);

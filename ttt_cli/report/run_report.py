@@ -67,6 +67,40 @@ def write_run_outputs(result: Result, params, out_dir, unit_system: str = "us") 
     return written
 
 
+def write_failed_run(result: Result | None, params, out_dir, unit_system: str, error) -> tuple[list[Path], list[str]]:
+    """What a failed run leaves: ``timeseries.csv`` up to the failure and ``run.json`` with the error.
+
+    ``result`` is the partial run the error carries (``SimulationError.result``, may be None) and
+    ``error`` the :class:`~ttt_cli.core.errors.SimulationError`. Each file is tried on its own and
+    nothing here raises — it serves an error path; returns (files written, what could not be written).
+    """
+    written: list[Path] = []
+    problems: list[str] = []
+    out = Path(out_dir)
+    try:
+        _check_units(unit_system)
+        out.mkdir(parents=True, exist_ok=True)
+    except Exception as exc:  # noqa: BLE001
+        return written, [f"{out}: {type(exc).__name__}: {exc}"]
+    record = error.record() if hasattr(error, "record") else {"type": type(error).__name__, "message": str(error)}
+    result = result if result is not None else Result({"time_s": np.empty(0)}, (), {})
+    result.metadata.setdefault("error", record)
+    if result.columns.get("time_s", np.empty(0)).size:
+        try:
+            written.append(write_timeseries_csv(result, out / TIMESERIES_CSV, unit_system))
+        except Exception as exc:  # noqa: BLE001
+            problems.append(f"{TIMESERIES_CSV}: {type(exc).__name__}: {exc}")
+    try:
+        try:
+            params_doc, specs = params_document(params), _specs_of(result, params)
+        except Exception:  # noqa: BLE001 - the error record matters more than the parameters
+            params_doc, specs = {"values": [], "tables": {}}, []
+        written.append(write_run_json(result, params_doc, specs, out / RUN_JSON, unit_system, error=record))
+    except Exception as exc:  # noqa: BLE001
+        problems.append(f"{RUN_JSON}: {type(exc).__name__}: {exc}")
+    return written, problems
+
+
 def rebuild_report(run_dir, out_dir=None) -> list[Path]:
     """Re-create ``limits.csv``, ``summary.xlsx`` and every plot from a saved run folder.
 
@@ -137,14 +171,16 @@ def params_document(params) -> dict:
     return doc
 
 
-def write_run_json(result: Result, params_doc: dict, specs: list[LimitSpec], path, unit_system: str) -> Path:
-    """Machine-readable record of the run: enough to rebuild every report without re-simulating."""
+def write_run_json(result: Result, params_doc: dict, specs: list[LimitSpec], path, unit_system: str,
+                   error: dict | None = None) -> Path:
+    """Machine-readable record of the run: enough to rebuild every report without re-simulating.
+    ``error`` (a failed run) is recorded under ``"error"``; such a run has not passed."""
     doc = {
         "format": RUN_FORMAT,
         "format_version": RUN_FORMAT_VERSION,
         "unit_system": unit_system,
         "timeseries_file": TIMESERIES_CSV,
-        "passed": bool(result.passed),
+        "passed": bool(result.passed) and error is None,
         "metadata": result.metadata,
         "channels": [{"base": c.base, "si": c.si, "us": c.us, "description": c.description,
                       "difference": bool(c.difference)} for c in result.channels],
@@ -153,6 +189,8 @@ def write_run_json(result: Result, params_doc: dict, specs: list[LimitSpec], pat
         "limits": [{**_limit_record(r), "windows_s": [list(w) for w in r.windows]} for r in result.limits],
         "parameters_used": params_doc,
     }
+    if error is not None:
+        doc["error"] = error
     path = Path(path)
     path.write_text(json.dumps(_plain(doc), indent=1, allow_nan=False) + "\n", encoding="utf-8")
     return path
