@@ -8,6 +8,7 @@ from pathlib import Path
 
 import click
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -28,13 +29,12 @@ def handle_input_errors(fn):
         try:
             return fn(*args, **kwargs)
         except InputError as exc:
-            from rich.markup import escape   # cell text like '[/x]' is shown, not read as markup
             err_console.print(f"[bold red]error:[/] {escape(exc.title)} ({exc.count()})")
             for line in exc.lines():
                 err_console.print(f"  [red]•[/] {escape(line)}", soft_wrap=True)
             sys.exit(2)
         except SimulationError as exc:
-            err_console.print(f"[bold red]simulation failed:[/] {exc}")
+            err_console.print(f"[bold red]simulation failed:[/] {escape(str(exc))}")
             sys.exit(1)
     return wrapper
 
@@ -85,7 +85,7 @@ def run(params_file, out_dir, unit_system, plugins, strict, show_traceback):
     params = load_params(path, plugins=plugins)
     out = Path(out_dir) if out_dir else Path("reports") / f"run-{datetime.now():%Y%m%d-%H%M%S}"
     make_out_dir(out)
-    console.print(f"ttt {__version__}: simulating [bold]{path}[/]")
+    console.print(f"ttt {__version__}: simulating [bold]{escape(str(path))}[/]")   # a path is text, not markup
     _note_if_compiling()
     with Progress(TextColumn("mission time"), BarColumn(), TextColumn("{task.fields[clock]}"),
                   TimeElapsedColumn(), console=console, transient=False) as bar:
@@ -111,7 +111,7 @@ def run(params_file, out_dir, unit_system, plugins, strict, show_traceback):
         console.print(f"[yellow]warning:[/] {w}")
     console.print(limits_table(result))
     console.print(verdict(result))
-    console.print(f"wrote {len(files)} files to [bold]{out}[/]")
+    console.print(f"wrote {len(files)} files to [bold]{escape(str(out))}[/]")
     if strict and not result.passed:
         sys.exit(1)
 
@@ -149,7 +149,7 @@ def report(run_dir, out_dir):
     console.print(limits_table(result))
     console.print(verdict(result))
     for p in files:
-        console.print(f"wrote {p}")
+        console.print(f"wrote {escape(str(p))}")
 
 
 def _print_summary(result, unit_system: str) -> None:
@@ -171,7 +171,7 @@ def init(directory, force):
     from .io.template import init_project
     written = init_project(Path(directory), force=force)
     for p in written:
-        console.print(f"wrote {p}")
+        console.print(f"wrote {escape(str(p))}")
 
 
 @main.command()
@@ -230,7 +230,7 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
                 if kind == "start":
                     if outcome.resumed:
                         console.print(f"resuming: {outcome.skipped} of {outcome.total} cases already stored in "
-                                      f"{outcome.store_path}")
+                                      f"{escape(str(outcome.store_path))}")
                     bar.update(task, total=outcome.total - outcome.skipped, completed=0)
                 else:
                     bar.update(task, advance=1, failed=outcome.failed)
@@ -247,7 +247,7 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
                 sys.exit(130)
             except PoolError as exc:
                 bar.stop()
-                err_console.print(f"[bold red]sweep stopped:[/] {exc}")
+                err_console.print(f"[bold red]sweep stopped:[/] {escape(str(exc))}")
                 sys.exit(1)
         files, notes = write_study_outputs(study, out)
     where = "the Dask cluster" if backend == "dask" else \
@@ -256,19 +256,19 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
     console.print(f"{outcome.total} cases: {outcome.ran} run now, {outcome.skipped} reused, "
                   f"{outcome.failed} failed; {outcome.wall_s:.1f} s wall{rate}")
     for n in notes:
-        console.print(f"[yellow]{n}[/]")
+        console.print(f"[yellow]{escape(n)}[/]")
     for f in outcome.failures[:10]:
-        console.print(f"[red]case {f['case_id']} failed:[/] {f['error']}")
+        console.print(f"[red]case {f['case_id']} failed:[/] {escape(f['error'])}")
     if len(outcome.failures) > 10:
         console.print(f"[red]... and {len(outcome.failures) - 10} more failed cases (see cases.csv)[/]")
     if outcome.warned:
         console.print(f"[yellow]{len(outcome.warned)} case(s) warned[/] (the Warnings sheet of summary.xlsx lists "
                       "them all):")
         for r in outcome.warned[:5]:
-            console.print(f"  [yellow]case {r['case_id']}:[/] {r['warnings'][0]}"
+            console.print(f"  [yellow]case {r['case_id']}:[/] {escape(r['warnings'][0])}"
                           + (f" (+{len(r['warnings']) - 1} more)" if len(r["warnings"]) > 1 else ""))
     for f in files:
-        console.print(f"wrote {f}")
+        console.print(f"wrote {escape(str(f))}")
     if outcome.failed:
         sys.exit(1)
 
