@@ -9,6 +9,7 @@ failed, and a fresh worker started in its place. Workers exit by themselves when
 from __future__ import annotations
 
 import multiprocessing as mp
+import subprocess
 import os
 import signal
 import sys
@@ -45,10 +46,13 @@ def _die_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, daemon=True, name="ttt-parent-watch").start()
 
 
-def _worker_main(conn, parent_pid: int, init: Callable, init_args: tuple, task: Callable) -> None:
-    _die_with_parent(parent_pid)
+def _worker_main(fd: int) -> None:
+    from multiprocessing.connection import Connection
+    conn = Connection(fd)
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C is the parent's to handle
     try:
+        parent_pid, init, init_args, task = conn.recv()
+        _die_with_parent(parent_pid)
         try:
             state = init(*init_args)
         except Exception as exc:                   # noqa: BLE001 - reported by the parent, not as a traceback
@@ -68,20 +72,33 @@ def _worker_main(conn, parent_pid: int, init: Callable, init_args: tuple, task: 
 
 
 class _Worker:
-    def __init__(self, ctx, init, init_args, task):
-        self.conn, child = ctx.Pipe()
-        self.proc = ctx.Process(target=_worker_main, args=(child, os.getpid(), init, init_args, task),
-                                daemon=True, name="ttt-sweep-worker")
-        self.proc.start()
+    """One worker: a fresh interpreter running this module, over a socket pair. Not multiprocessing's
+    spawn: that re-imports the parent's ``__main__`` script in every worker, so a user's script
+    without a main guard would run its sweep again in each one."""
+
+    def __init__(self, init, init_args, task):
+        self.conn, child = mp.Pipe()
+        fd = child.fileno()
+        self.proc = subprocess.Popen([sys.executable, "-m", __name__, str(fd)], pass_fds=(fd,), stdin=subprocess.DEVNULL)
         child.close()
+        self.conn.send((os.getpid(), init, init_args, task))
         self.ready = False
         self.job = None                 # (tag, args) of the case it runs
         self.deadline = None            # monotonic time after which it is killed
 
+    def exit_reason(self) -> str:
+        try:
+            return describe_exit(self.proc.wait(5))
+        except subprocess.TimeoutExpired:
+            return "worker stopped answering"
+
     def kill(self) -> None:
-        if self.proc.is_alive():
+        if self.proc.poll() is None:
             self.proc.kill()
-        self.proc.join(5)
+        try:
+            self.proc.wait(5)
+        except subprocess.TimeoutExpired:
+            pass
         self.conn.close()
 
 
@@ -104,7 +121,6 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
     ``failed((tag, args), reason)`` for a case whose worker died or overran ``timeout_s`` +
     :data:`HARD_GRACE_S`. ``jobs`` is consumed lazily, one case at a time as workers come free.
     """
-    ctx = mp.get_context("spawn")       # a clean interpreter: no forked numba/BLAS threads
     jobs = iter(jobs)
     workers: list[_Worker] = []
     exhausted = False
@@ -124,14 +140,14 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
 
     try:
         for _ in range(n_workers):
-            workers.append(_Worker(ctx, init, init_args, task))
+            workers.append(_Worker(init, init_args, task))
         # the first job at once: whatever the job list does first (the parent loading the study)
         # overlaps the workers' start-up instead of waiting for the first one to ask
         if (job := next_job()) is not None:
             queued.append(job)
         while True:
             while len(workers) < n_workers and (queued or not exhausted):    # at strength while work remains
-                workers.append(_Worker(ctx, init, init_args, task))
+                workers.append(_Worker(init, init_args, task))
             for w in workers:
                 if w.ready and w.job is None and (job := next_job()) is not None:
                     w.job = job
@@ -139,21 +155,21 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
                     try:
                         w.conn.send(job[1])
                     except OSError:
-                        pass                     # its death shows on the sentinel
+                        pass                     # its death shows as EOF on the connection
             busy = [w for w in workers if w.job is not None]
             if exhausted and not busy and not queued:
                 return
             deadlines = [w.deadline for w in busy if w.deadline is not None]
             timeout = None if not deadlines else max(0.0, min(deadlines) - time.monotonic())
-            ready = set(wait([w.conn for w in workers] + [w.proc.sentinel for w in workers], timeout=timeout))
+            # a worker that dies closes its end of the socket: its connection turns readable (EOF)
+            ready = set(wait([w.conn for w in workers], timeout=timeout))
             for w in list(workers):
                 reason = None
                 if w.conn in ready:
                     try:
                         kind, value = w.conn.recv()
                     except (EOFError, OSError):
-                        w.proc.join(5)
-                        reason = describe_exit(w.proc.exitcode)
+                        reason = w.exit_reason()
                     else:
                         if kind == "ready":
                             w.ready = True
@@ -163,9 +179,6 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
                             w.job, w.deadline = None, None
                             yield value
                         continue
-                elif w.proc.sentinel in ready:
-                    w.proc.join(5)
-                    reason = describe_exit(w.proc.exitcode)
                 elif w.deadline is not None and time.monotonic() >= w.deadline:
                     reason = (f"timed out after {timeout_s:g} s of wall time: the model did not return, so its "
                               "worker was stopped and replaced")
@@ -186,7 +199,15 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
                     w.conn.send(None)
             except OSError:
                 pass
-        t_end = time.monotonic() + 2.0
+        t_end = time.monotonic() + 0.5       # idle workers exit at once; no need to wait on their teardown
         for w in workers:
-            w.proc.join(max(0.0, t_end - time.monotonic()) if w.job is None else 0.0)
+            if w.job is None:
+                try:
+                    w.proc.wait(max(0.01, t_end - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    pass
             w.kill()
+
+
+if __name__ == "__main__":          # a worker: python -m ttt_cli.study.pool FD
+    _worker_main(int(sys.argv[1]))
