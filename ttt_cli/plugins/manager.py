@@ -5,6 +5,7 @@ implementation an error at start-up. Every failure becomes an :class:`InputError
 """
 from __future__ import annotations
 
+import difflib
 import hashlib
 import importlib.metadata
 import importlib.util
@@ -36,6 +37,8 @@ def _module_from_path(path: Path):
         return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, target,
                                                   submodule_search_locations=[str(path)] if path.is_dir() else None)
+    if spec is None or spec.loader is None:
+        raise InputError(Problem(_NOT_A_PLUGIN.format(path=str(path))), "plugin problem")
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     try:
@@ -49,6 +52,10 @@ def _module_from_path(path: Path):
     except Exception:  # pragma: no cover - cloudpickle comes with distributed (the Dask extra)
         pass
     return module
+
+
+_NOT_A_PLUGIN = ("plugin {path!r} is not a plugin: a plugin is a .py file or a folder "
+                 "(of .py files, or a package with __init__.py)")
 
 
 def _local_plugin_files(path: Path) -> list[Path]:
@@ -82,13 +89,28 @@ def build_plugin_manager(plugin_paths=(), use_entry_points: bool = True) -> tupl
             dist = getattr(ep, "dist", None)
             version = dist.version if dist is not None else getattr(module, "__version__", "?")
             _register(pm, module, ep.name, problems)
+            sources.setdefault(ep.name, f"plugin {ep.name!r} (entry point {ep.value})")
             infos.append(PluginInfo(ep.name, version, f"entry point ({dist.name if dist else ep.value})"))
+    sources: dict[str, str] = {}     # registered name -> how to name the plugin in a message
+    seen: set[Path] = set()          # resolved files already loaded: the same file twice is loaded once
     for raw in plugin_paths:
         path = Path(raw)
         if not path.exists():
             problems.append(Problem(f"plugin path {str(path)!r} does not exist"))
             continue
-        for f in _local_plugin_files(path):
+        if path.is_file() and path.suffix != ".py":
+            problems.append(Problem(_NOT_A_PLUGIN.format(path=str(path))))
+            continue
+        files = _local_plugin_files(path)
+        if not files:
+            problems.append(Problem(f"plugin folder {str(path)!r}: no .py plugin files were found in it "
+                                    f"(a plugin is a .py file or a folder of .py files, or a package with __init__.py)"))
+            continue
+        for f in files:
+            resolved = f.resolve()
+            if resolved in seen:
+                continue
+            seen.add(resolved)
             try:
                 module = _module_from_path(f)
             except BaseException as exc:  # a plugin's SystemExit or syntax error must not kill ttt
@@ -96,7 +118,10 @@ def build_plugin_manager(plugin_paths=(), use_entry_points: bool = True) -> tupl
                 continue
             name = getattr(module, "PLUGIN_NAME", f.stem)
             _register(pm, module, name, problems)
+            sources.setdefault(name, f"plugin file {str(f)!r}")
             infos.append(PluginInfo(name, str(getattr(module, "__version__", "local")), str(f)))
+    if not problems:
+        problems.extend(_unknown_hooks(pm, sources))
     if not problems:
         try:
             pm.check_pending()
@@ -106,6 +131,24 @@ def build_plugin_manager(plugin_paths=(), use_entry_points: bool = True) -> tupl
     if problems:
         raise InputError(problems, "plugin problem")
     return pm, infos
+
+
+def _unknown_hooks(pm: pluggy.PluginManager, sources: dict[str, str]) -> list[Problem]:
+    """What ``check_pending()`` would raise, for every offender, naming the plugin's file and the hook."""
+    out = []
+    known = _hook_names()
+    for hook_name in sorted(n for n in vars(pm.hook) if not n.startswith("_")):
+        hook = getattr(pm.hook, hook_name)
+        if hook.has_spec():
+            continue
+        for impl in hook.get_hookimpls():
+            if impl.optionalhook:
+                continue
+            where = sources.get(impl.plugin_name, f"plugin {impl.plugin_name!r}")
+            close = difflib.get_close_matches(hook_name, known, n=1)
+            hint = f"did you mean {close[0]!r}?" if close else f"hook names are {', '.join(known)}"
+            out.append(Problem(f"{where}: unknown hook {hook_name!r} ({hint})"))
+    return out
 
 
 def _hook_names():

@@ -196,6 +196,10 @@ def write_run_json(result: Result, params_doc: dict, specs: list[LimitSpec], pat
     return path
 
 
+_JSON_KIND = {list: "array", str: "string", int: "number", float: "number", bool: "boolean",
+              type(None): "null"}
+
+
 def read_run_json(run_dir) -> dict:
     path = Path(run_dir) / RUN_JSON
     if not path.is_file():
@@ -205,6 +209,9 @@ def read_run_json(run_dir) -> dict:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise InputError(Problem(f"not valid JSON: {exc}", file=str(path)), "unreadable run.json") from None
+    if not isinstance(doc, dict):
+        raise InputError(Problem(f"holds a JSON {_JSON_KIND.get(type(doc), type(doc).__name__)}, expected a JSON object", file=str(path)),
+                         "unreadable run.json")
     problems = []
     if doc.get("format") != RUN_FORMAT:
         problems.append(Problem(f"format is {doc.get('format')!r}, expected {RUN_FORMAT!r}", file=str(path)))
