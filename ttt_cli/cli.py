@@ -202,7 +202,6 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
     from .study.report import write_study_outputs
     from .study.runner import MAX_CASES, run_study
     from .study.spec import load_study_lenient
-    from .study.store import StudyLock
     backend = "local" if backend == "loky" else backend
     study, problems = load_study_lenient(study_file)
     if scheduler is not None and backend != "dask":
@@ -220,36 +219,38 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
                       "for them (at most one worker per case is started)")
     if backend == "local" and not problems:    # a Dask cluster's workers compile (or not) on their own machines
         _note_if_compiling()
-    with StudyLock(out):        # held from the first case to the last output file
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                      TextColumn("failed: [red]{task.fields[failed]}[/]"), TimeElapsedColumn(),
-                      TextColumn("ETA"), TimeRemainingColumn(), console=console) as bar:
-            task = bar.add_task(f"study {study.name}", total=None, failed=0)
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("failed: [red]{task.fields[failed]}[/]"), TimeElapsedColumn(),
+                  TextColumn("ETA"), TimeRemainingColumn(), console=console) as bar:
+        task = bar.add_task(f"study {study.name}", total=None, failed=0)
 
-            def progress(kind, outcome, rec=None):
-                if kind == "start":
-                    if outcome.resumed:
-                        console.print(f"resuming: {outcome.skipped} of {outcome.total} cases already stored in "
-                                      f"{escape(str(outcome.store_path))}")
-                    bar.update(task, total=outcome.total - outcome.skipped, completed=0)
-                else:
-                    bar.update(task, advance=1, failed=outcome.failed)
+        def progress(kind, outcome, rec=None):
+            if kind == "start":
+                if outcome.resumed:
+                    console.print(f"resuming: {outcome.skipped} of {outcome.total} cases already stored in "
+                                  f"{escape(str(outcome.store_path))}")
+                bar.update(task, total=outcome.total - outcome.skipped, completed=0)
+            else:
+                bar.update(task, advance=1, failed=outcome.failed)
 
-            try:
-                outcome = run_study(study, out, plugins=plugins, workers=n_workers, backend=backend,
-                                    scheduler=scheduler, restart=restart, retry_failed=retry_failed,
-                                    fail_fast=fail_fast, max_cases=max_cases or MAX_CASES, study_problems=problems,
-                                    progress=progress)
-            except KeyboardInterrupt:
-                bar.stop()
-                err_console.print(f"[yellow]interrupted:[/] every finished case is stored in {out / 'cases.sqlite'}; "
-                                  "run the same command again to resume")
-                sys.exit(130)
-            except PoolError as exc:
-                bar.stop()
-                err_console.print(f"[bold red]sweep stopped:[/] {escape(str(exc))}")
-                sys.exit(1)
+        try:
+            outcome = run_study(study, out, plugins=plugins, workers=n_workers, backend=backend,
+                                scheduler=scheduler, restart=restart, retry_failed=retry_failed,
+                                fail_fast=fail_fast, max_cases=max_cases or MAX_CASES, study_problems=problems,
+                                progress=progress, keep_lock=True)   # held until the outputs are written
+        except KeyboardInterrupt:
+            bar.stop()
+            err_console.print(f"[yellow]interrupted:[/] every finished case is stored in {out / 'cases.sqlite'}; "
+                              "run the same command again to resume")
+            sys.exit(130)
+        except PoolError as exc:
+            bar.stop()
+            err_console.print(f"[bold red]sweep stopped:[/] {escape(str(exc))}")
+            sys.exit(1)
+    try:
         files, notes = write_study_outputs(study, out)
+    finally:
+        outcome.lock.release()
     where = "the Dask cluster" if backend == "dask" else \
         f"{outcome.workers} worker{'s' if outcome.workers != 1 else ''}"
     rate = f" ({outcome.ran / outcome.wall_s * 60:.0f} cases/min on {where})" if outcome.ran and outcome.wall_s > 0 else ""

@@ -116,8 +116,9 @@ def evaluate_limits(timeseries_si, channels: dict[str, Channel], specs: list[Lim
             for s in specs]
 
 
-def check_limit_row(channel_name: str, unit: str, vmin: float, vmax: float, channels: dict[str, Channel]) -> list[str]:
-    """Problems with one row of the Limits sheet (unknown channel, wrong unit, no or crossed bounds)."""
+def check_limit_row(channel_name: str, unit: str, vmin: float, vmax: float, channels: dict[str, Channel]) -> list:
+    """Problems with one row of the Limits sheet (unknown channel, wrong unit, no or crossed bounds);
+    a ``(column, message)`` pair where the problem is in another cell than the channel's."""
     from .params import suggest
     if channel_name not in channels:
         return [f"unknown channel {channel_name!r}{suggest(channel_name, channels)}"]
@@ -127,7 +128,7 @@ def check_limit_row(channel_name: str, unit: str, vmin: float, vmax: float, chan
     try:
         units.check_dimension(unit or "-", si)
     except units.UnitError as exc:
-        problems.append(f"unit {unit!r} does not fit channel {channel_name!r}: {exc}")
+        problems.append(("unit", f"unit {unit!r} does not fit channel {channel_name!r}: {exc}"))
     if not (np.isfinite(vmin) or np.isfinite(vmax)):
         problems.append("needs a min or a max")
     elif np.isfinite(vmin) and np.isfinite(vmax) and not vmin < vmax:

@@ -262,6 +262,13 @@ def build_params(schema: Schema, raw_values: Mapping[str, tuple[Any, str | None,
         table = _build_table(tspec, rows, problems, file=source)
         if table is not None:
             tables[tspec.sheet] = table
+    pump_maps = tables.get("PumpMaps")
+    if pump_maps is not None:     # a pump names its map: checked here, at its cell, not when the model is built
+        names = set(pump_maps.columns["pump"])
+        for name, v in values.items():
+            if name.startswith("pump.") and name.endswith(".map") and v not in names:
+                problems.append(_at(raw_values[name][2], f"pump map {v!r} is not in the PumpMaps sheet"
+                                                         f"{suggest(str(v), names)}; maps there: {', '.join(sorted(names))}"))
     if problems:
         raise ParameterError(problems)
     return Params(schema, values, tables, source=source, file_sha256=file_sha256)
@@ -297,7 +304,8 @@ def _build_table(tspec: TableSpec, rows, problems: list[Problem], file: str | No
         first = tspec.columns[0].name
         for i, row in enumerate(rows):
             for msg in tspec.row_check({c: cols[c][i] for c in cols}):
-                problems.append(_at(row[first][2], msg))
+                col, msg = msg if isinstance(msg, tuple) else (first, msg)   # (column, message): that cell
+                problems.append(_at(row[col][2], msg))
         if len(problems) > n_before:
             return None
     out = {}

@@ -88,7 +88,7 @@ class TableSpec:
     group: str | None = None
     min_rows: int = 1
     optional_columns: frozenset[str] = field(default_factory=frozenset)
-    row_check: Callable[[dict], list[str]] | None = None   # cross-column checks of one SI row
+    row_check: Callable[[dict], list] | None = None   # cross-column checks of one SI row: messages or (column, message)
 
     @property
     def column_names(self) -> tuple[str, ...]:

@@ -38,6 +38,7 @@ class SweepOutcome:
     wall_s: float
     store_path: Path
     workers: int = 0
+    lock: object = None          # the output folder's lock, when run_study(keep_lock=True)
     failures: list = field(default_factory=list)
     warned: list = field(default_factory=list)
 
@@ -255,12 +256,14 @@ def _open_store(study: Study, base, total: int, out_dir: Path, restart: bool, re
 def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), workers: int | None = None,
               backend: str = "local", scheduler: str | None = None, restart: bool = False,
               retry_failed: bool = False, fail_fast: bool = False, max_cases: int = MAX_CASES,
-              study_problems=(), progress=None) -> SweepOutcome:
+              study_problems=(), progress=None, keep_lock: bool = False) -> SweepOutcome:
     """Run (or resume) a study; every finished case is stored as it arrives.
 
     ``plugins`` are the plugin files the user named (``--plugin``); ``study_problems`` are problems
     already found in the study file, reported together with those found here. The local workers start
-    first; the parent loads and checks the workbook while they warm up.
+    first; the parent loads and checks the workbook while they warm up. The output folder is made and
+    locked only once the study is valid; with ``keep_lock`` the lock is still held on return
+    (``outcome.lock``: release it with ``outcome.lock.release()`` after writing the outputs).
     """
     wall0 = time.perf_counter()
     out_dir = Path(out_dir)
@@ -270,8 +273,12 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
     n_workers = max(1, min(workers or study.workers, total))
     state: dict = {}
 
+    lock = StudyLock(out_dir)
+
     def jobs():
-        base = prepare(study, plugins, study_problems)            # InputError here: nothing stored
+        base = prepare(study, plugins, study_problems)            # InputError here: no folder, nothing stored
+        lock.acquire()
+        state["locked"] = True
         store, todo, outcome = _open_store(study, base, total, out_dir, restart, retry_failed)
         outcome.workers = n_workers
         state.update(store=store, outcome=outcome)
@@ -284,28 +291,32 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
         i, (_base, _i, k, ov, _t) = job
         return {"key": k, "case_id": i, "overrides": ov, "status": "failed", "error": reason, "warnings": []}
 
-    with StudyLock(out_dir):
+    done = False
+    try:
+        if backend == "dask":
+            results = _dask_results(jobs(), scheduler, n_workers, study.case_timeout_s, failed)
+        else:
+            from .pool import run_pool
+            results = run_pool(jobs(), n_workers, init=warm_worker, init_args=(plugins,),
+                               task=_pool_task, failed=failed, timeout_s=study.case_timeout_s)
         try:
-            if backend == "dask":
-                results = _dask_results(jobs(), scheduler, n_workers, study.case_timeout_s, failed)
-            else:
-                from .pool import run_pool
-                results = run_pool(jobs(), n_workers, init=warm_worker, init_args=(plugins,),
-                                   task=_pool_task, failed=failed, timeout_s=study.case_timeout_s)
-            try:
-                _drain(results, state, fail_fast, progress)
-            finally:
-                results.close()          # stops the workers, also on Ctrl-C or an error
-            outcome, store = state["outcome"], state["store"]
-            outcome.wall_s = time.perf_counter() - wall0
-            records = store.records()
-            outcome.failures = [r for r in records if r["status"] == "failed"]
-            outcome.failed = len(outcome.failures)
-            outcome.warned = [r for r in records if r.get("warnings")]
-            return outcome
+            _drain(results, state, fail_fast, progress)
         finally:
-            if "store" in state:
-                state["store"].close()
+            results.close()          # stops the workers, also on Ctrl-C or an error
+        outcome, store = state["outcome"], state["store"]
+        outcome.wall_s = time.perf_counter() - wall0
+        records = store.records()
+        outcome.failures = [r for r in records if r["status"] == "failed"]
+        outcome.failed = len(outcome.failures)
+        outcome.warned = [r for r in records if r.get("warnings")]
+        outcome.lock = lock if keep_lock else None
+        done = True
+        return outcome
+    finally:
+        if "store" in state:
+            state["store"].close()
+        if state.get("locked") and not (keep_lock and done):
+            lock.release()
 
 
 def _drain(results, state: dict, fail_fast: bool, progress) -> None:

@@ -268,6 +268,14 @@ def _parameters(raw, method, bad) -> tuple[ParameterRange, ...]:
         if not isinstance(spec, dict):
             bad(key, "expected { levels = [...] }, { start, stop, count } or { bounds = [lo, hi] }")
             continue
+        if spec and all(isinstance(v, dict) for v in spec.values()):
+            # TOML reads an unquoted pao.reservoir_mass = {...} as a table "pao" holding "reservoir_mass"
+            inner = next(iter(spec))
+            bad(key, f"looks like the dotted name {name}.{inner} written without quotes; TOML then reads it as "
+                     f"nested tables: quote it, \"{name}.{inner}\" = {{ ... }}")
+            continue
+        if method not in ("grid", "sobol"):
+            continue                     # the method is reported; its keys cannot be judged
         allowed = {"levels", "start", "stop", "count"} if method == "grid" else {"bounds"}
         for k in spec:
             if k not in allowed:

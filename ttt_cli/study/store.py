@@ -209,6 +209,12 @@ class StudyLock:
         StudyLock._held[key] = self
         return self
 
+    def acquire(self) -> "StudyLock":
+        return self.__enter__()
+
+    def release(self) -> None:
+        self.__exit__(None, None, None)
+
     def __exit__(self, *exc):
         if self._outer is not None:
             self._outer.depth -= 1
