@@ -78,6 +78,7 @@ def build_plugin_manager(plugin_paths=(), use_entry_points: bool = True) -> tupl
     from .. import __version__
     pm.register(builtin, name="ttt.builtin")
     infos.append(PluginInfo("ttt.builtin", __version__, "built-in"))
+    sources: dict[str, str] = {}     # registered name -> how to name the plugin in a message
     if use_entry_points:
         for ep in _entry_points():
             try:
@@ -91,7 +92,6 @@ def build_plugin_manager(plugin_paths=(), use_entry_points: bool = True) -> tupl
             _register(pm, module, ep.name, problems)
             sources.setdefault(ep.name, f"plugin {ep.name!r} (entry point {ep.value})")
             infos.append(PluginInfo(ep.name, version, f"entry point ({dist.name if dist else ep.value})"))
-    sources: dict[str, str] = {}     # registered name -> how to name the plugin in a message
     seen: set[Path] = set()          # resolved files already loaded: the same file twice is loaded once
     for raw in plugin_paths:
         path = Path(raw)
