@@ -12,7 +12,7 @@ P = ParamSpec
 
 GENERAL = (
     P("general.output_step", 1.0, "s", "time step of the output time series (mission time)",
-      "DESIGN.md: 1 s default", 0.05, 600.0),
+      "ttt default: a 1 s output grid", 0.05, 600.0),
     P("general.rtol", 1e-4, "-", "solver relative tolerance", "accuracy/speed balance; regression-tested",
       1e-8, 1e-2),
     P("general.atol_scale", 1e-4, "-", "solver absolute tolerance as a fraction of each state's typical size",
