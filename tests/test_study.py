@@ -176,7 +176,7 @@ def test_sobol_end_to_end_and_refusals(tmp_path, short_workbook):
     outcome = run_study(study, out, workers=2)
     assert outcome.ran == 4 * (2 + 2) and outcome.failed == 0
     store = CaseStore(out / "cases.sqlite")
-    records, settings = with_metrics(store.records(), study.metrics), store.get_setting("settings")
+    records, settings = with_metrics(store.records(), study.metrics), store.get_setting("fingerprint")["settings"]
     store.close()
     # each case records its worker's peak memory: a sweep worker stays well under 300 MB (issue 7)
     rss = [r["peak_rss_mb"] for r in records if r["peak_rss_mb"] is not None]   # None: OS does not say

@@ -236,8 +236,8 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         try:
             outcome = run_study(study, out, plugins=plugins, workers=n_workers, backend=backend,
                                 scheduler=scheduler, restart=restart, retry_failed=retry_failed,
-                                fail_fast=fail_fast, max_cases=max_cases or MAX_CASES, study_problems=problems,
-                                progress=progress, keep_lock=True)   # held until the outputs are written
+                                fail_fast=fail_fast, max_cases=max_cases or MAX_CASES, progress=progress,
+                                keep_lock=True)   # held until the outputs are written
         except KeyboardInterrupt:
             bar.stop()
             err_console.print(f"[yellow]interrupted:[/] every finished case is stored in {out / 'cases.sqlite'}; "

@@ -1,8 +1,6 @@
 """Study analysis: case tables, pass rates, Sobol' indices with confidence intervals (SALib)."""
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pandas as pd
 
@@ -40,7 +38,7 @@ def sobol_indices(study: Study, records: list[dict], stored_settings: dict | Non
     """S1, ST (and S2) with confidence intervals for every metric; refuses on incomplete data."""
     from SALib.analyze import sobol as sobol_analyze
     problems = []
-    if stored_settings is not None and stored_settings != json.loads(json.dumps(study.settings())):
+    if stored_settings is not None and stored_settings != study.settings():
         problems.append(Problem("stored sampling settings (N, seed, second order, bounds) differ from the study "
                                 "file: indices would be wrong", file=study.source))
     by_id = {r["case_id"]: r for r in records}

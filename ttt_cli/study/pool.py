@@ -2,16 +2,16 @@
 
 Why our own pool rather than joblib/loky or ``concurrent.futures``: those abort every case in flight
 when one worker dies (a segfault in a plugin's C code, the OOM killer) and cannot stop a model call
-that never returns. Here each worker runs one case at a time over its own pipe, the parent holds a
+that never returns. Here each worker runs one case at a time over its own socket, the parent holds a
 wall-clock deadline per case, and a worker that dies or overruns is killed, its case recorded as
 failed, and a fresh worker started in its place. Workers exit by themselves when the parent dies.
 """
 from __future__ import annotations
 
 import multiprocessing as mp
-import subprocess
 import os
 import signal
+import subprocess
 import sys
 import threading
 import time

@@ -19,7 +19,7 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
     store = CaseStore(out_dir / "cases.sqlite", create=False)
     try:
         records = with_metrics(store.records(), study.metrics)   # the current metric list, from the summaries
-        settings = store.get_setting("settings")
+        settings = (store.get_setting("fingerprint") or {}).get("settings")
         meta = store.get_setting("study") or {}
     finally:
         store.close()

@@ -10,6 +10,7 @@ installed packages); a study file can require plugins but never load one.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import os
 import sys
@@ -19,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import __version__
-from ..core.errors import InputError, Problem, SimulationError
+from ..core.errors import InputError, Problem, SimulationError, shorten
 from .metrics import case_summary, check_metric_targets
 from .sampling import expected_rows, iter_cases
 from .spec import Study, _shown
@@ -203,7 +204,7 @@ def fingerprint(study: Study, base) -> dict:
         sha = hashlib.sha256(b"".join(f.read_bytes() for f in files)).hexdigest()[:16] if files else None
         plugins.append({"name": row["name"], "version": row["version"], "source": row["source"], "sha256": sha})
     return {"ttt_version": __version__, "params_sha256": base.digest(), "plugins": plugins,
-            "settings": json.loads(json.dumps(study.settings()))}
+            "settings": study.settings()}
 
 
 _WHAT = {"ttt_version": "the ttt version", "params_sha256": "the parameter values (workbook)",
@@ -228,15 +229,14 @@ def _open_store(study: Study, base, total: int, out_dir: Path, restart: bool, re
                                   "they would not belong to this study. Run again with --restart to discard them "
                                   "and start over, or use another --out", file=str(store_path))],
                          "study inputs changed")
-    fp_sha = hashlib.sha256(json.dumps(fp, sort_keys=True).encode()).hexdigest()
-    store.set_setting("fingerprint", fp)
-    store.set_setting("settings", fp["settings"])
-    store.set_setting("study", {"name": study.name, "source": study.source, "ttt_version": __version__,
-                                "params": base.source, "params_sha256": base.file_sha256})
     stray = [i for i in status if i >= total]
     if stray:
         store.close()
         raise damaged(store_path, f"it holds case {stray[0]}, beyond this study's {total} cases")
+    fp_sha = hashlib.sha256(json.dumps(fp, sort_keys=True).encode()).hexdigest()
+    store.set_setting("fingerprint", fp)
+    store.set_setting("study", {"name": study.name, "source": study.source, "ttt_version": __version__,
+                                "params": base.source, "params_sha256": base.file_sha256})
 
     def todo():
         for i, ov in enumerate(iter_cases(study)):
@@ -256,11 +256,10 @@ def _open_store(study: Study, base, total: int, out_dir: Path, restart: bool, re
 def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), workers: int | None = None,
               backend: str = "local", scheduler: str | None = None, restart: bool = False,
               retry_failed: bool = False, fail_fast: bool = False, max_cases: int = MAX_CASES,
-              study_problems=(), progress=None, keep_lock: bool = False) -> SweepOutcome:
+              progress=None, keep_lock: bool = False) -> SweepOutcome:
     """Run (or resume) a study; every finished case is stored as it arrives.
 
-    ``plugins`` are the plugin files the user named (``--plugin``); ``study_problems`` are problems
-    already found in the study file, reported together with those found here. The local workers start
+    ``plugins`` are the plugin files the user named (``--plugin``). The local workers start
     first; the parent loads and checks the workbook while they warm up. The output folder is made and
     locked only once the study is valid; with ``keep_lock`` the lock is still held on return
     (``outcome.lock``: release it with ``outcome.lock.release()`` after writing the outputs).
@@ -276,7 +275,7 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
     lock = StudyLock(out_dir)
 
     def jobs():
-        base = prepare(study, plugins, study_problems)            # InputError here: no folder, nothing stored
+        base = prepare(study, plugins)            # InputError here: no folder, nothing stored
         lock.acquire()
         state["locked"] = True
         store, todo, outcome = _open_store(study, base, total, out_dir, restart, retry_failed)
@@ -345,7 +344,7 @@ def _dask_client(scheduler: str | None, n_workers: int):
         return Client(scheduler, timeout="10s")
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError([Problem(f"cannot connect to the Dask scheduler ({msg[:200]}); check the address "
+        raise InputError([Problem(f"cannot connect to the Dask scheduler ({shorten(msg, 200)}); check the address "
                                   "(tcp://host:port) and that the scheduler is running",
                                   key=f"--scheduler {scheduler}")], "Dask scheduler unreachable") from None
 
@@ -363,7 +362,7 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
     try:
         width = max(2, 2 * sum(client.nthreads().values()))
         inflight: dict = {}
-        queue = [first]
+        jobs = itertools.chain([first], jobs)
 
         def submit(job):
             fut = client.submit(run_case, *job[1], pure=False, retries=0)
@@ -371,7 +370,7 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
 
         while True:
             while len(inflight) < width:
-                job = queue.pop() if queue else next(jobs, None)
+                job = next(jobs, None)
                 if job is None:
                     break
                 submit(job)
@@ -393,7 +392,7 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
                         yield failed(job, "worker died on the Dask cluster: every worker that ran this case "
                                           "died (KilledWorker)")
                     else:
-                        yield failed(job, f"{type(exc).__name__} on the Dask cluster: {str(exc)[:300]}")
+                        yield failed(job, f"{type(exc).__name__} on the Dask cluster: {shorten(str(exc), 300)}")
             now = time.monotonic()
             for fut, (job, d) in list(inflight.items()):
                 if d is not None and now >= d:

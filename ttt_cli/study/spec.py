@@ -2,7 +2,7 @@
 
 ```toml
 name = "hx_mass"
-params = "params/template.xlsx"        # optional: default is the bundled aircraft
+params = "../params/template.xlsx"     # relative to this file; optional: default is the bundled aircraft
 method = "grid"                         # or "sobol"
 workers = 2
 plugins = ["acme"]                      # plugins the study needs (loaded by the user, never by the file)
@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.errors import InputError, Problem
+from ..core.errors import InputError, Problem, clip
 from ..core.params import suggest
 
 DEFAULT_CASE_TIMEOUT_S = 600.0      # a mission takes ~0.3 s: ten minutes means a model that never returns
@@ -106,7 +106,8 @@ class Study:
 
     def settings(self) -> dict:
         """What a stored study must agree with before its cases can be reused or analysed."""
-        return {"method": self.method, "parameters": [(p.name, list(p.levels), list(p.bounds or ())) for p in
+        # lists, not tuples: equal to what the store reads back from JSON
+        return {"method": self.method, "parameters": [[p.name, list(p.levels), list(p.bounds or ())] for p in
                                                       self.parameters],
                 "sobol_n": self.sobol_n, "second_order": self.second_order, "seed": self.seed}
 
@@ -156,8 +157,7 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
             bad(k, f"unknown key{suggest(k, TOP_KEYS)}; allowed: {', '.join(sorted(TOP_KEYS))}")
     name = doc.get("name")
     if not isinstance(name, str) or not _NAME_RE.match(name.strip()) or len(name.strip()) > MAX_NAME:
-        shown = repr(name) if not isinstance(name, str) or len(name) <= 40 else repr(name[:40] + "…")
-        bad("name", f"is {shown}; it names the output folder, so it must start with a letter or digit and "
+        bad("name", f"is {clip(name, 42)}; it names the output folder, so it must start with a letter or digit and "
                     f"hold only letters, digits, spaces and _ . + - (at most {MAX_NAME} characters)")
         name = "study"
     method = doc.get("method", "grid")

@@ -13,6 +13,7 @@ import math
 import os
 import socket
 import sqlite3
+import sys
 import time
 from pathlib import Path
 
@@ -165,24 +166,14 @@ def _check_record(rec: dict) -> None:
 
 class StudyLock:
     """An exclusive lock on one output folder for a whole sweep (flock: released by the OS when the
-    holder dies, so a killed sweep never leaves a stale lock). Re-entrant within a process."""
-
-    _held: dict[str, "StudyLock"] = {}
+    holder dies, so a killed sweep never leaves a stale lock). The folder is made on acquiring."""
 
     def __init__(self, out_dir: Path):
         self.out_dir = Path(out_dir)
         self.path = self.out_dir / "sweep.lock"
         self.fd: int | None = None
-        self.depth = 0
 
-    def __enter__(self):
-        key = str(self.path.resolve())
-        held = StudyLock._held.get(key)
-        if held is not None:
-            held.depth += 1
-            self._outer = held
-            return self
-        self._outer = None
+    def acquire(self) -> "StudyLock":
         import fcntl
         from ..io.paths import make_out_dir
         make_out_dir(self.out_dir)
@@ -201,25 +192,19 @@ class StudyLock:
             raise InputError([Problem(f"another sweep is using this folder ({who}); wait for it to finish or "
                                       "use another --out", file=str(self.out_dir))], "output folder in use") from None
         os.ftruncate(fd, 0)
-        import sys
         os.pwrite(fd, json.dumps({"pid": os.getpid(), "host": socket.gethostname(), "since": time.time(),
                                   "command": " ".join(sys.argv)[:300]}).encode(), 0)
         self.fd = fd
-        self.depth = 1
-        StudyLock._held[key] = self
         return self
 
-    def acquire(self) -> "StudyLock":
-        return self.__enter__()
-
     def release(self) -> None:
-        self.__exit__(None, None, None)
+        if self.fd is not None:
+            os.close(self.fd)           # closing the descriptor releases the flock
+            self.fd = None
+
+    def __enter__(self):
+        return self.acquire()
 
     def __exit__(self, *exc):
-        if self._outer is not None:
-            self._outer.depth -= 1
-            return False
-        StudyLock._held.pop(str(self.path.resolve()), None)
-        os.close(self.fd)           # closing the descriptor releases the flock
-        self.fd = None
+        self.release()
         return False
