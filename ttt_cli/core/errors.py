@@ -14,8 +14,7 @@ def clip(value, limit: int = MAX_ECHO) -> str:
     """``repr(value)`` for a message, cut to about ``limit`` characters (long text says how long it was)."""
     if isinstance(value, str) and len(value) > limit:
         return f"{value[:limit - 1] + '…'!r} ({len(value):,} characters)"
-    text = repr(value)
-    return text if len(text) <= limit else text[:limit - 1] + "…"
+    return shorten(repr(value), limit)
 
 
 @dataclass(frozen=True)
@@ -111,8 +110,9 @@ class SimulationError(RuntimeError):
         return type(self), self.args, state
 
 
-def _at_mission_time(t_s: float | None) -> str:
-    return "at an unknown mission time" if t_s is None else f"at mission time {t_s:.1f} s ({t_s / 60.0:.1f} min)"
+def at_time(t_s: float | None, where: str = "mission time") -> str:
+    """``at mission time 486.7 s (8.1 min)``: when a failure happened, for one-line messages."""
+    return f"at an unknown {where}" if t_s is None else f"at {where} {t_s:.1f} s ({t_s / 60.0:.1f} min)"
 
 
 class ModelError(SimulationError):
@@ -133,7 +133,7 @@ class ModelError(SimulationError):
 
     def __str__(self) -> str:
         what = f"raised {self.error}" if self.output is None else f"returned {self.value} in {self.output}"
-        when = _at_mission_time(self.t_s) + (" while settling the initial state" if self.phase == "settle" else "")
+        when = at_time(self.t_s) + (" while settling the initial state" if self.phase == "settle" else "")
         return f"plugin {self.plugin!r} model {self.model!r} ({self.instance}).{self.method} {what} {when}"
 
     def __repr__(self) -> str:

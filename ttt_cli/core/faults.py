@@ -20,5 +20,6 @@ class FaultMonitor:
         self.phase = None     # "settle" while the initial state is trimmed
         self.active = False   # any guarded model attached
 
-    def step_accepted(self, t=None) -> None:
+    def step_accepted(self) -> None:
+        """The solver accepted a step: a fault recorded at its trial points was recovered from."""
         self.pending = None

@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 from .bdf import BDF, NonFiniteMatrix
-from .errors import SimulationError
+from .errors import SimulationError, at_time
 
 
 DENSE_MAX_STATES = 200
@@ -136,10 +136,6 @@ class GroupedJacobian:
         return csc_matrix((vals, (self.rows, self.cols)), shape=self.shape)
 
 
-def _at(where: str, t: float) -> str:
-    return f"at {where} {t:.1f} s ({t / 60.0:.1f} min)"
-
-
 def _which(mask, names, limit: int = 6) -> tuple[list[str], str]:
     """The states ``mask`` marks, as a list and as text for a one-line message."""
     idx = np.flatnonzero(mask)
@@ -172,7 +168,7 @@ def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
     try:
         if not np.isfinite(y0).all():
             found, text = _which(~np.isfinite(y0), names)
-            raise SimulationError(f"non-finite initial state {_at(where, 0.0)}: {text}", 0.0, found)
+            raise SimulationError(f"non-finite initial state {at_time(0.0, where)}: {text}", 0.0, found)
         pattern = detect_sparsity(fun, 0.0, y0, scales)
         jac = GroupedJacobian(fun, pattern, scales)
         n_probe_evals = 5
@@ -181,15 +177,15 @@ def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
                      first_step=settings.first_step_s)
         if not np.isfinite(solver.D[1]).all():     # f(0, y0): BDF would only fail later, less clearly
             found, text = _which(~np.isfinite(solver.D[1]), names)
-            raise SimulationError(f"non-finite derivatives {_at(where, 0.0)} of {text}", 0.0, found)
+            raise SimulationError(f"non-finite derivatives {at_time(0.0, where)} of {text}", 0.0, found)
         while solver.status == "running":
             msg = solver.step()
             if solver.status == "failed":
-                raise SimulationError(f"solver failed {_at(where, solver.t)}: {msg}", solver.t)
+                raise SimulationError(f"solver failed {at_time(solver.t, where)}: {msg}", solver.t)
             n_steps += 1
             if not np.all(np.isfinite(solver.y)):
                 found, text = _which(~np.isfinite(solver.y), names)
-                raise SimulationError(f"non-finite state {_at(where, solver.t)}: {text}", solver.t, found)
+                raise SimulationError(f"non-finite state {at_time(solver.t, where)}: {text}", solver.t, found)
             hi = np.searchsorted(t_grid, solver.t, side="right")
             if hi > filled:
                 Y[:, filled:hi] = solver.dense_output()(t_grid[filled:hi])
@@ -201,7 +197,7 @@ def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
         if isinstance(exc, NonFiniteMatrix):   # a NaN/inf Jacobian (bdf's LU check): name its rows and time
             t = jac.t_last if jac is not None and jac.t_last is not None else (solver.t if solver else 0.0)
             found, text = _which(exc.rows, names)
-            err = SimulationError(f"non-finite derivatives {_at(where, float(t))} of {text}", float(t), found)
+            err = SimulationError(f"non-finite derivatives {at_time(float(t), where)} of {text}", float(t), found)
         if err.partial is None:
             err.partial = (t_grid[:filled].copy(), Y[:, :filled].copy())
         if err is exc:

@@ -292,7 +292,7 @@ class AircraftModel:
             return integrate(fun, y0, t_end, scales, settings, progress, names, where)
 
         def accepted(t):
-            mon.pending = None
+            mon.step_accepted()
             if progress is not None:
                 progress(t)
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..core.engine import EngineLimits
-from ..core.errors import ModelError, SimulationError
+from ..core.errors import ModelError, SimulationError, shorten
 from .protocols import HXOutputs, PumpPerformance
 
 # What the core reads of an engine state (PropulsionSubsystem, the IPP, the bearing nodes): a NaN
@@ -90,8 +90,7 @@ def _kind_of(a: np.ndarray) -> str:
 
 
 def _one_line(exc: BaseException, limit: int = 300) -> str:
-    text = " ".join(str(exc).split())
-    text = text if len(text) <= limit else text[:limit - 1] + "…"
+    text = shorten(" ".join(str(exc).split()), limit)
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
