@@ -157,7 +157,7 @@ def main(argv=None) -> None:
     i = len(r.timeseries) // 3
     ts = r.timeseries["time_s"].to_numpy()
     # a mid-mission state: rerun the mission's trajectory is not stored, so integrate to there cheaply
-    from ttt_cli.core.solver import integrate
+    from ttt_cli.solver import integrate
     scales = np.array([s_.scale for s_ in model.state_specs])
     y0, _ = model._settled_initial_state(scales)
     _, Y, _ = integrate(model.rhs, y0, float(ts[i]), scales, model.settings)

@@ -10,7 +10,7 @@ import argparse
 import numpy as np
 
 import ttt_cli
-from ttt_cli.core.solver import SolverSettings, integrate
+from ttt_cli.solver import SolverSettings, integrate
 from ttt_cli.api import build_model
 from ttt_cli.core.system import AircraftModel
 

@@ -54,36 +54,6 @@ def test_fused_kernel_is_off_for_plugin_models(tmp_path):
     assert m._fused is False
 
 
-def test_trimmed_bdf_matches_scipy():
-    from scipy.integrate import BDF as ScipyBDF
-
-    from ttt_cli.core.bdf import BDF
-
-    A = np.array([[-1000.0, 1.0, 0.0], [999.0, -2.0, 0.5], [1.0, 1.0, -0.5]])   # stiff: rates 1e3 and ~1
-
-    def fun(t, y):
-        force = np.array([0.0, np.sin(t), 0.0])
-        return A @ y + (force[:, None] if y.ndim == 2 else force)
-
-    def jac(t, y):
-        return A
-
-    y0 = np.array([1.0, 0.0, 0.0])
-    a = ScipyBDF(fun, 0.0, y0, 20.0, rtol=1e-6, atol=1e-9, jac=jac, vectorized=True, first_step=1e-4)
-    b = BDF(fun, 0.0, y0, 20.0, rtol=1e-6, atol=1e-9, jac=jac, vectorized=True, first_step=1e-4)
-    ta, tb = [], []
-    while a.status == "running":
-        a.step()
-        ta.append((a.t, a.y.copy()))
-    while b.status == "running":
-        b.step()
-        tb.append((b.t, b.y.copy()))
-    assert len(ta) == len(tb)
-    for (t1, y1), (t2, y2) in zip(ta, tb):
-        assert t1 == pytest.approx(t2, rel=1e-12)
-        np.testing.assert_allclose(y1, y2, rtol=1e-10, atol=1e-12)
-
-
 def test_time_vector_kernel_equals_the_python_models_exactly(default_params):
     """Flight condition, loads and engine limits from the compiled time kernel are the generic path's
     numbers bit for bit, at waypoints, between them and outside the mission."""

@@ -19,7 +19,7 @@ import pytest
 
 import ttt_cli
 from ttt_cli import SimulationError
-from ttt_cli.core.solver import SolverSettings, integrate
+from ttt_cli.solver import SolverSettings, integrate
 
 HERE = Path(__file__).parent / "plugin_files"
 PUMP = HERE / "overspeed_pump.py"

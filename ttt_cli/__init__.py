@@ -10,13 +10,14 @@ Public API::
     result.timeseries_in("us")                  # the same in US customary units
     result.series("lca_supply_temp_degF")       # one channel (numpy array), SI or US name
     result.metadata                             # version, input hash, solver statistics, wall time
+    problem = ttt_cli.ode_problem(params)       # the mission as fun/jac/y0/t_span for your own integrator
 """
 __version__ = "0.1.0"
 
-from .api import bundled_template, load_params, simulate  # noqa: E402
+from .api import bundled_template, load_params, ode_problem, simulate  # noqa: E402
 from .core.errors import InputError, ModelError, ParameterError, SimulationError  # noqa: E402
 from .core.params import Params  # noqa: E402
 from .core.results import Result  # noqa: E402
 
-__all__ = ["__version__", "load_params", "simulate", "bundled_template", "Params", "Result",
+__all__ = ["__version__", "load_params", "simulate", "ode_problem", "bundled_template", "Params", "Result",
            "InputError", "ParameterError", "SimulationError", "ModelError"]

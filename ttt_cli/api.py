@@ -85,6 +85,26 @@ def simulate(params: Params, progress: Callable[[float, float], None] | None = N
     return _add_run_metadata(result, params, wall0)
 
 
+def ode_problem(params: Params):
+    """The mission of ``params`` as a plain ODE problem (:class:`~ttt_cli.solver.problem.ODEProblem`):
+    ``fun``/``jac``/``y0``/``t_span``/``rtol``/``atol``/``state_names`` for any integrator, e.g.
+    ``solve_ivp(p.fun, p.t_span, p.y0, method="BDF", jac=p.jac, vectorized=True, rtol=p.rtol,
+    atol=p.atol, t_eval=p.t_eval)``, and ``p.result(sol.t, sol.y)`` for the channels and limits."""
+    from .core.limits import limit_specs_from_table
+    model = build_model(params)
+    problem = model.ode_problem()
+    specs = limit_specs_from_table(params.table("Limits"))
+
+    def result(t, Y):
+        wall0 = time.perf_counter()
+        res = model.result_from_states(t, Y, {"solver": {"method": "user"}})
+        res.limits = res.evaluate_limits(specs)
+        return _add_run_metadata(res, params, wall0)
+
+    problem.result = result
+    return problem
+
+
 def _add_run_metadata(result: Result, params: Params, wall0: float) -> Result:
     result.metadata.update({
         "ttt_version": __version__,

@@ -21,7 +21,7 @@ from .faults import FaultMonitor
 from .mission import Mission
 from .params import Params
 from .results import Result
-from .solver import SolverSettings, integrate
+from ..solver.integrate import SolverSettings, integrate
 from .system_base import StateSpec, Subsystem
 from .tms_params import HX_NAMES  # the exchangers of the architecture, declared with their parameters
 from .vehicle import vehicle_forces
@@ -298,7 +298,7 @@ class AircraftModel:
 
         mon.defer = True
         try:
-            return integrate(fun, y0, t_end, scales, settings, accepted, names, where)
+            return integrate(fun, y0, t_end, scales, settings, accepted, names, where, steps_per_call=1)
         except SimulationError as exc:
             fault = mon.pending
             if fault is None or isinstance(exc, ModelError):
@@ -310,17 +310,13 @@ class AircraftModel:
 
     def run(self, progress=None) -> Result:
         t_end = self.flight.mission.duration_s
-        scales = np.array([st.scale for st in self.state_specs])
+        scales = self.state_scales()
         t_grid = Y = None
         try:
             y0, settle_stats = self._settled_initial_state(scales)
             cb = None if progress is None else (lambda t: progress(t, t_end))
             t_grid, Y, stats = self._integrate(self.rhs, y0, t_end, scales, self.settings, cb)
-            ts, dY, bus = self._sample(t_grid, Y)
-            meta = {"solver": stats.as_dict(), "settle_solver": settle_stats,
-                    "states": [st.name for st in self.state_specs],
-                    "energy_ledger": self._ledger(t_grid, Y, dY, bus),
-                    "warnings": self._warnings(ts, bus)}
+            return self.result_from_states(t_grid, Y, {"solver": stats.as_dict(), "settle_solver": settle_stats})
         except SimulationError as exc:
             if exc.result is None:
                 try:
@@ -328,7 +324,31 @@ class AircraftModel:
                 except Exception:  # noqa: BLE001 - the partial record must never hide the failure itself
                     pass
             raise
+
+    def state_scales(self) -> np.ndarray:
+        return np.array([st.scale for st in self.state_specs])
+
+    def result_from_states(self, t_grid, Y, meta=None) -> Result:
+        """Every output channel, the energy ledger and the run warnings for states Y (n, m) at t_grid."""
+        ts, dY, bus = self._sample(np.asarray(t_grid, float), np.asarray(Y, float))
+        meta = dict(meta or {}, states=[st.name for st in self.state_specs],
+                    energy_ledger=self._ledger(t_grid, Y, dY, bus), warnings=self._warnings(ts, bus))
         return Result(ts, self.channels, meta)
+
+    def ode_problem(self):
+        """The mission as an :class:`~ttt_cli.solver.problem.ODEProblem` (settled y0, tolerances,
+        output grid, a Jacobian on the detected sparsity, and ``result(t, Y)``)."""
+        from ..solver.problem import ODEProblem
+        scales = self.state_scales()
+        y0, _ = self._settled_initial_state(scales)
+        t_end = self.flight.mission.duration_s
+        step = self.settings.output_step_s
+        t_eval = np.arange(int(np.floor(t_end / step + 1e-9)) + 1) * step
+        specs = self.state_specs
+        return ODEProblem(fun=self.rhs, y0=y0, t_span=(0.0, float(t_end)), t_eval=t_eval,
+                          state_names=[st.name for st in specs], state_units=[st.unit for st in specs],
+                          rtol=self.settings.rtol, atol=self.settings.atol_scale * scales, scales=scales,
+                          result=self.result_from_states)
 
     def _sample(self, t_grid, Y):
         """The output channels on the grid: (SI columns, dY, bus)."""

@@ -1,0 +1,198 @@
+"""Stiff time integration of the mission with output on a regular grid.
+
+Plenums and heat-exchanger fluid nodes respond in milliseconds while the mission lasts hours, so the
+system is stiff: our compiled variable-order NDF (:mod:`.ndf`) integrates it, with the Jacobian by
+finite differences on column groups of the detected sparsity pattern (:mod:`.jacobian`: one
+vectorised right-hand-side call of ~9 columns per Jacobian). The integrator fills the regular output
+grid from each step's interpolating polynomial — no re-integration, no per-grid-point stepping — and
+returns to Python only every few steps, for the progress callback (the study runner's cooperative
+timeout) and Ctrl-C.
+"""
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import asdict, dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..core.errors import SimulationError, at_time
+from . import ndf
+from .jacobian import color_columns, detect_sparsity
+
+_IDS = itertools.count()
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    rtol: float = 1e-4
+    atol_scale: float = 1e-4      # absolute tolerance per state = atol_scale × that state's typical size
+    max_step_s: float = 30.0
+    output_step_s: float = 1.0
+    first_step_s: float | None = 1e-3
+
+
+@dataclass
+class SolverStats:
+    method: str
+    n_states: int
+    n_steps: int
+    n_rejected: int
+    n_rhs_evals: int
+    n_jac_evals: int
+    n_lu_decomps: int
+    jacobian_nonzeros: int
+    jacobian_column_groups: int
+    wall_time_s: float
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+class NDF:
+    """One integration of dy/dt = fun(t, y) from ``t0`` to ``t_end`` onto ``t_grid`` (its first point is
+    ``t0``, where the output is ``y0``). ``fun(t, Y)`` takes states (n, k) and returns (n, k)."""
+
+    def __init__(self, fun: Callable, t0: float, y0: np.ndarray, t_end: float, t_grid: np.ndarray, *,
+                 rtol: float, atol: np.ndarray, max_step: float, first_step: float,
+                 pattern: np.ndarray, fd_scale: np.ndarray):
+        n = y0.size
+        self.n = n
+        self.cb = next(_IDS)
+        ndf.CALLBACKS[self.cb] = fun
+        self.gcol = color_columns(pattern)
+        rows, cols = np.nonzero(pattern)
+        self.rows, self.cols = rows.astype(np.int64), cols.astype(np.int64)
+        self.n_groups = int(self.gcol.max()) + 1
+        self.fw = np.zeros(ndf.N_FW)
+        self.iw = np.zeros(ndf.N_IW, dtype=np.int64)
+        self.fw[[ndf.F_T, ndf.F_TEND, ndf.F_RTOL, ndf.F_MAXSTEP]] = t0, t_end, rtol, max_step
+        # Newton tolerance relative to the error tolerance (Hairer & Wanner IV.8: κ·Tol, κ in 0.01-0.1)
+        self.fw[ndf.F_NEWTON_TOL] = max(10.0 * ndf.EPS / rtol, min(0.03, rtol ** 0.5))
+        self.iw[ndf.I_CB] = self.cb
+        self.iw[ndf.I_ORDER] = 1
+        self.atol = np.ascontiguousarray(atol, dtype=np.float64)
+        self.fd_scale = np.ascontiguousarray(fd_scale, dtype=np.float64)
+        self.D = np.zeros((ndf.KMAX + 3, n))
+        self.J = np.zeros((n, n))
+        self.LU = np.zeros((n, n))
+        self.piv = np.zeros(n, dtype=np.int64)
+        self.W = np.zeros((ndf.N_W, n))
+        self.Y1 = np.zeros((n, 1))
+        self.F1 = np.zeros((n, 1))
+        self.YJ = np.zeros((n, self.n_groups + 1))
+        self.FJ = np.zeros((n, self.n_groups + 1))
+        self.bad = np.zeros(n, dtype=np.int64)
+        self.t_grid = np.ascontiguousarray(t_grid, dtype=np.float64)
+        self.Y_out = np.empty((self.t_grid.size, n))
+        self.D[0] = y0
+        self.Y_out[0] = y0
+        self.iw[ndf.I_FILLED] = 1
+        # f(t0, y0): the first difference, and the first check of the model
+        self.Y1[:, 0] = y0
+        ndf.rhs_columns(self.cb, t0, self.Y1, self.F1)
+        self.iw[ndf.I_NFEV] += 1
+        self.f0 = self.F1[:, 0].copy()
+        h0 = min(first_step, max_step, t_end - t0)
+        self.fw[ndf.F_H] = h0
+        self.D[1] = h0 * self.f0
+        self.jacobian_ok = ndf._jacobian(self.iw, t0, self.D[0], self.fd_scale, self.rows, self.cols, self.gcol,
+                                         self.YJ, self.FJ, self.W[ndf._W_HSTEP], self.J, self.bad)
+        self.fw[ndf.F_T_JAC] = t0
+        self.iw[ndf.I_JAC_FRESH] = 1
+
+    def close(self) -> None:
+        ndf.CALLBACKS.pop(self.cb, None)
+
+    def advance(self, max_steps: int) -> None:
+        ndf.advance(self.D, self.iw, self.fw, self.atol, self.J, self.LU, self.piv, self.rows, self.cols,
+                    self.gcol, self.fd_scale, self.W, self.Y1, self.F1, self.YJ, self.FJ, self.bad,
+                    self.t_grid, self.Y_out, max_steps)
+
+    @property
+    def t(self) -> float:
+        return float(self.fw[ndf.F_T])
+
+    @property
+    def status(self) -> int:
+        return int(self.iw[ndf.I_STATUS])
+
+    @property
+    def filled(self) -> int:
+        return int(self.iw[ndf.I_FILLED])
+
+
+def _which(mask, names, limit: int = 6) -> tuple[list[str], str]:
+    """The states ``mask`` marks, as a list and as text for a one-line message."""
+    idx = np.flatnonzero(mask)
+    found = [names[i] if names is not None and i < len(names) else f"state {i}" for i in idx]
+    text = ", ".join(found[:limit]) + (f" and {len(found) - limit} more" if len(found) > limit else "")
+    return found, text or "unknown states"
+
+
+def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
+              settings: SolverSettings = SolverSettings(),
+              progress: Callable[[float], None] | None = None, names=None,
+              where: str = "mission time", steps_per_call: int | None = None
+              ) -> tuple[np.ndarray, np.ndarray, SolverStats]:
+    """Integrate dy/dt = fun(t, y) from 0 to ``t_end_s``; return (t grid, states (n, m), stats).
+
+    ``fun(t, Y)`` takes states (n, k) and returns the same shape (k = 1 for the corrector, the column
+    groups + 1 for a Jacobian). ``scales`` gives each state's typical magnitude (absolute tolerance and
+    probe sizes). ``progress(t)`` is called every ``steps_per_call`` accepted steps (default 10; 1 for
+    a caller that must see every step; without ``progress`` the whole integration is one compiled call).
+    ``names`` (the state names) and ``where`` (what the time is) make failure messages specific. A
+    failure raises :class:`SimulationError` with ``partial`` = (grid times, states) solved so far.
+    """
+    wall0 = time.perf_counter()
+    y0 = np.asarray(y0, float)
+    scales = np.asarray(scales, float)
+    n_out = int(np.floor(t_end_s / settings.output_step_s + 1e-9)) + 1
+    t_grid = np.arange(n_out) * settings.output_step_s
+    if not np.isfinite(y0).all():
+        found, text = _which(~np.isfinite(y0), names)
+        raise SimulationError(f"non-finite initial state {at_time(0.0, where)}: {text}", 0.0, found)
+    pattern = detect_sparsity(fun, 0.0, y0, scales)
+    solver = None
+    try:
+        solver = NDF(fun, 0.0, y0, t_end_s, t_grid, rtol=settings.rtol, atol=settings.atol_scale * scales,
+                     max_step=settings.max_step_s, first_step=settings.first_step_s or 1e-3,
+                     pattern=pattern, fd_scale=scales)
+        if not np.isfinite(solver.f0).all():     # the integrator would only fail later, less clearly
+            found, text = _which(~np.isfinite(solver.f0), names)
+            raise SimulationError(f"non-finite derivatives {at_time(0.0, where)} of {text}", 0.0, found)
+        if not solver.jacobian_ok:
+            found, text = _which(solver.bad, names)
+            raise SimulationError(f"non-finite derivatives {at_time(0.0, where)} of {text}", 0.0, found)
+        chunk = (steps_per_call or 10) if progress is not None else 1 << 30
+        while solver.status == ndf.RUNNING:
+            solver.advance(chunk)
+            status = solver.status
+            if status == ndf.FAIL_STEP:
+                raise SimulationError(f"solver failed {at_time(solver.t, where)}: the step size fell below "
+                                      f"the spacing of floating-point numbers (the model changes too fast "
+                                      f"or has no solution there)", solver.t)
+            if status == ndf.FAIL_STATE:
+                found, text = _which(solver.bad, names)
+                raise SimulationError(f"non-finite state {at_time(solver.t, where)}: {text}", solver.t, found)
+            if status == ndf.FAIL_JACOBIAN:
+                t = float(solver.fw[ndf.F_T_JAC])
+                found, text = _which(solver.bad, names)
+                raise SimulationError(f"non-finite derivatives {at_time(t, where)} of {text}", t, found)
+            if progress is not None:
+                progress(solver.t)
+    except SimulationError as exc:
+        if exc.partial is None:
+            k = solver.filled if solver is not None else 1
+            Yp = solver.Y_out[:k].T.copy() if solver is not None else y0[:, None].copy()
+            exc.partial = (t_grid[:k].copy(), Yp)
+        raise
+    finally:
+        if solver is not None:
+            solver.close()
+    iw = solver.iw
+    stats = SolverStats("NDF", y0.size, int(iw[ndf.I_NSTEP]), int(iw[ndf.I_NREJ]), int(iw[ndf.I_NFEV]) + 5,
+                        int(iw[ndf.I_NJEV]), int(iw[ndf.I_NLU]), int(pattern.sum()), solver.n_groups,
+                        time.perf_counter() - wall0)
+    return t_grid, np.ascontiguousarray(solver.Y_out.T), stats

@@ -1,0 +1,392 @@
+"""Variable-order, variable-step NDF integration (orders 1-5), compiled with numba.
+
+Method (written from the literature, not from another code): the numerical differentiation formulas
+of L. F. Shampine and M. W. Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18 (1997) 1-22,
+Section 2, in backward-difference form on a quasi-constant step: the differences are re-interpolated
+whenever the step changes. The corrector is solved by simplified Newton iterations with the matrix
+``I - c J``; the Jacobian ``J`` is kept until Newton fails to converge (then refreshed once at the
+current state before the step is cut). The convergence test and the step safety factor that shrinks
+with the Newton iteration count are those of E. Hairer and G. Wanner, *Solving Ordinary Differential
+Equations II*, 2nd ed., Springer 1996, Sections IV.8 (simplified Newton) and III.5 (BDF).
+
+Notation, for order k at the latest accepted step t_n with step h:
+    D[j] = ∇^j y_n  (backward differences at spacing h), j = 0..k+2
+    predictor y⁰ = Σ_{j=0..k} D[j]; corrector y = y⁰ + d
+    NDF:  α_k d + Σ_{j=1..k} γ_j D[j] = h f(t_n + h, y⁰ + d),  γ_j = Σ_{m=1..j} 1/m,
+          α_k = (1 - κ_k) γ_k
+    local error ≈ (κ_k γ_k + 1/(k+1)) d
+The interpolating polynomial through the last k+1 points, p(t_n + s h) = Σ_j D[j] φ_j(s) with
+φ_j(s) = s(s+1)…(s+j-1)/j!, gives the dense output and the re-interpolation for a new step r h:
+    D'[i] = Σ_j M_ij D[j],  M_ij = Σ_{l=0..i} (-1)^l C(i, l) φ_j(-l r).
+
+The right-hand side is the caller's: :func:`rhs_columns` calls a Python function registered in
+:data:`CALLBACKS` (one call per evaluation, all Jacobian columns at once). Everything else — predictor,
+Newton, LU, error control, order selection, dense output onto the caller's time grid — runs compiled.
+No ``fastmath``: IEEE semantics, so runs are deterministic and NaN is seen.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, objmode
+
+KMAX = 5
+NEWTON_MAXITER = 4
+MIN_FACTOR = 0.2          # smallest step ratio after a rejected step
+MAX_FACTOR = 10.0         # largest step ratio after an accepted one
+EPS = float(np.finfo(np.float64).eps)
+
+# κ_k of the NDFs (Shampine & Reichelt 1997, Table 1); κ_5 = 0: order 5 is plain BDF5
+KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
+GAMMA = np.array([0.0] + [sum(1.0 / m for m in range(1, j + 1)) for j in range(1, KMAX + 2)])
+ALPHA = (1.0 - np.append(KAPPA, 0.0)) * GAMMA
+ERR_CONST = np.append(KAPPA, 0.0) * GAMMA + 1.0 / np.arange(1, KMAX + 3)
+
+# float workspace fw
+F_T, F_H, F_TEND, F_RTOL, F_MAXSTEP, F_NEWTON_TOL, F_T_JAC = range(7)
+N_FW = 7
+# integer workspace iw
+(I_ORDER, I_EQUAL, I_STATUS, I_JAC_FRESH, I_LU_OK, I_NFEV, I_NJEV, I_NLU, I_NSTEP, I_NREJ, I_FILLED, I_CB,
+ I_NNEWTON_FAIL) = range(13)
+N_IW = 13
+# status codes
+RUNNING, DONE, FAIL_STEP, FAIL_JACOBIAN, FAIL_STATE = range(5)
+# rows of the scratch matrix W
+_W_PRED, _W_PSI, _W_D, _W_Y, _W_DY, _W_SCALE, _W_HSTEP = range(7)
+N_W = 7
+
+CALLBACKS: dict = {}
+"""Python right-hand sides by id: ``fun(t, Y) -> F`` with Y (n, k). Registered by the driver for one
+integration (:class:`ttt_cli.solver.integrate.NDF`)."""
+
+
+def _call_registered(cb: int, t: float, Y: np.ndarray, F: np.ndarray) -> None:
+    F[...] = CALLBACKS[cb](t, Y)
+
+
+def _jit(fn):
+    return njit(cache=True, nogil=True, error_model="numpy")(fn)
+
+
+@njit(cache=True, error_model="numpy")    # not nogil: the call needs the GIL anyway
+def rhs_columns(cb, t, Y, F):
+    """F = f(t, Y) for the columns of Y, through the registered Python function ``cb``."""
+    with objmode():
+        _call_registered(cb, t, Y, F)
+
+
+# --- dense LU with partial pivoting ------------------------------------------------------------------
+@_jit
+def lu_factor(A, LU, piv):
+    """LU = the factors of A (P A = L U, unit L below the diagonal); False if a pivot is 0 or not finite."""
+    n = A.shape[0]
+    LU[:, :] = A
+    for k in range(n):
+        p = k
+        big = abs(LU[k, k])
+        for i in range(k + 1, n):
+            v = abs(LU[i, k])
+            if v > big:
+                big = v
+                p = i
+        piv[k] = p
+        if not (big > 0.0) or big == np.inf:
+            return False
+        if p != k:
+            for j in range(n):
+                tmp = LU[k, j]
+                LU[k, j] = LU[p, j]
+                LU[p, j] = tmp
+        inv = 1.0 / LU[k, k]
+        for i in range(k + 1, n):
+            m = LU[i, k] * inv
+            LU[i, k] = m
+            if m != 0.0:          # the Newton matrix is mostly zeros: skip empty rows
+                for j in range(k + 1, n):
+                    LU[i, j] -= m * LU[k, j]
+    return True
+
+
+@_jit
+def lu_solve(LU, piv, b):
+    """Solve A x = b in place from :func:`lu_factor`'s output."""
+    n = LU.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(1, n):
+        s = b[i]
+        for j in range(i):
+            s -= LU[i, j] * b[j]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= LU[i, j] * b[j]
+        b[i] = s / LU[i, i]
+
+
+# --- finite-difference Jacobian on column groups --------------------------------------------------------
+@_jit
+def fd_columns(y, fd_scale, gcol, Y, hstep):
+    """Y[:, 0] = y and Y[:, g + 1] = y with every state of column group g perturbed; ``hstep`` gets the
+    perturbation actually applied (representable: y + h - y)."""
+    root = np.sqrt(EPS)
+    n = y.shape[0]
+    for g in range(Y.shape[1]):
+        for i in range(n):
+            Y[i, g] = y[i]
+    for i in range(n):
+        h = root * max(abs(y[i]), fd_scale[i])
+        Y[i, gcol[i] + 1] = y[i] + h
+        hstep[i] = Y[i, gcol[i] + 1] - y[i]
+
+
+@_jit
+def fd_assemble(F, hstep, rows, cols, gcol, J):
+    """J[rows, cols] from the perturbed evaluations F of :func:`fd_columns`; zero elsewhere."""
+    J[:, :] = 0.0
+    for e in range(rows.shape[0]):
+        r = rows[e]
+        c = cols[e]
+        J[r, c] = (F[r, gcol[c] + 1] - F[r, 0]) / hstep[c]
+
+
+@_jit
+def _jacobian(iw, t, y, fd_scale, rows, cols, gcol, YJ, FJ, hstep, J, bad):
+    fd_columns(y, fd_scale, gcol, YJ, hstep)
+    rhs_columns(iw[I_CB], t, YJ, FJ)
+    iw[I_NFEV] += 1
+    iw[I_NJEV] += 1
+    fd_assemble(FJ, hstep, rows, cols, gcol, J)
+    ok = True
+    for i in range(J.shape[0]):
+        for j in range(J.shape[1]):
+            if not np.isfinite(J[i, j]):
+                bad[i] = 1
+                ok = False
+    return ok
+
+
+# --- backward differences ------------------------------------------------------------------------------
+@_jit
+def phi(j, s):
+    """φ_j(s) = s (s+1) … (s+j-1) / j!, the Newton backward-interpolation weights."""
+    v = 1.0
+    for m in range(j):
+        v *= (s + m) / (m + 1)
+    return v
+
+
+@_jit
+def rescale(D, k, r):
+    """Re-interpolate D[0..k] from step h to step r h (the polynomial is unchanged)."""
+    M = np.zeros((k + 1, k + 1))
+    for i in range(k + 1):
+        binom = 1.0
+        for l in range(i + 1):
+            sign = 1.0 if l % 2 == 0 else -1.0
+            for j in range(k + 1):
+                M[i, j] += sign * binom * phi(j, -l * r)
+            binom = binom * (i - l) / (l + 1)
+    n = D.shape[1]
+    col = np.empty(k + 1)
+    for c in range(n):
+        for i in range(k + 1):
+            s = 0.0
+            for j in range(k + 1):
+                s += M[i, j] * D[j, c]
+            col[i] = s
+        for i in range(k + 1):
+            D[i, c] = col[i]
+
+
+@_jit
+def interpolate(D, k, s, out):
+    """out = p(t_n + s h) from D[0..k]."""
+    n = D.shape[1]
+    for i in range(n):
+        out[i] = 0.0
+    for j in range(k + 1):
+        w = phi(j, s)
+        for i in range(n):
+            out[i] += w * D[j, i]
+
+
+@_jit
+def _rms(v, scale):
+    s = 0.0
+    for i in range(v.shape[0]):
+        q = v[i] / scale[i]
+        s += q * q
+    return np.sqrt(s / v.shape[0])
+
+
+# --- one step ------------------------------------------------------------------------------------------
+@_jit
+def _newton(iw, fw, t_new, c, W, Y1, F1, LU, piv):
+    """Simplified Newton on α_k d + Σ γ_j D[j] = h f(t_new, y⁰ + d), scaled by 1/α_k. Returns the
+    iteration count (> 0) on convergence, 0 on failure; W[_W_Y] = y, W[_W_D] = d."""
+    n = W.shape[1]
+    pred, psi, d, y, dy, scale = W[_W_PRED], W[_W_PSI], W[_W_D], W[_W_Y], W[_W_DY], W[_W_SCALE]
+    tol = fw[F_NEWTON_TOL]
+    for i in range(n):
+        y[i] = pred[i]
+        d[i] = 0.0
+    prev = -1.0
+    for it in range(NEWTON_MAXITER):
+        for i in range(n):
+            Y1[i, 0] = y[i]
+        rhs_columns(iw[I_CB], t_new, Y1, F1)
+        iw[I_NFEV] += 1
+        for i in range(n):
+            dy[i] = c * F1[i, 0] - psi[i] - d[i]
+        lu_solve(LU, piv, dy)
+        norm = _rms(dy, scale)
+        if not np.isfinite(norm):
+            return 0
+        rate = norm / prev if prev > 0.0 else -1.0
+        if rate >= 1.0 or (rate > 0.0 and rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > tol):
+            return 0
+        for i in range(n):
+            y[i] += dy[i]
+            d[i] += dy[i]
+        if norm == 0.0 or (rate > 0.0 and rate / (1.0 - rate) * norm < tol):
+            return it + 1
+        prev = norm
+    return 0
+
+
+@_jit
+def _set_step(D, iw, fw, h_new):
+    """Change the step to h_new: re-interpolate the differences, the Newton matrix is stale."""
+    h = fw[F_H]
+    if h_new != h:
+        rescale(D, iw[I_ORDER], h_new / h)
+        fw[F_H] = h_new
+        iw[I_LU_OK] = 0
+        iw[I_EQUAL] = 0
+
+
+@_jit
+def step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out):
+    """Take one accepted step (status stays RUNNING or becomes DONE) and fill the rows of ``Y_out``
+    (one per point of ``t_grid``) it passed, iw[I_FILLED] = how many are filled; or set a failure status."""
+    n = D.shape[1]
+    rtol = fw[F_RTOL]
+    t = fw[F_T]
+    t_end = fw[F_TEND]
+    if fw[F_H] > fw[F_MAXSTEP]:
+        _set_step(D, iw, fw, fw[F_MAXSTEP])
+    if t + fw[F_H] > t_end:
+        _set_step(D, iw, fw, t_end - t)
+    pred, psi, d, y, scale = W[_W_PRED], W[_W_PSI], W[_W_D], W[_W_Y], W[_W_SCALE]
+    while True:
+        k = iw[I_ORDER]
+        h = fw[F_H]
+        if h < 10.0 * EPS * max(abs(t), 1.0):
+            iw[I_STATUS] = FAIL_STEP
+            return
+        t_new = t_end if t + h >= t_end else t + h
+        for i in range(n):
+            s = 0.0
+            for j in range(k + 1):
+                s += D[j, i]
+            pred[i] = s
+            s = 0.0
+            for j in range(1, k + 1):
+                s += GAMMA[j] * D[j, i]
+            psi[i] = s / ALPHA[k]
+            scale[i] = atol[i] + rtol * abs(pred[i])
+        c = h / ALPHA[k]
+        if iw[I_LU_OK] == 0:
+            for i in range(n):
+                for j in range(n):
+                    LU[i, j] = -c * J[i, j]
+                LU[i, i] += 1.0
+            iw[I_NLU] += 1
+            if not lu_factor(LU, LU, piv):
+                _set_step(D, iw, fw, 0.5 * h)      # singular Newton matrix: a smaller c moves it to I
+                continue
+            iw[I_LU_OK] = 1
+        n_iter = _newton(iw, fw, t_new, c, W, Y1, F1, LU, piv)
+        if n_iter == 0:
+            iw[I_NNEWTON_FAIL] += 1
+            if iw[I_JAC_FRESH] == 0:
+                if not _jacobian(iw, t_new, pred, fd_scale, rows, cols, gcol, YJ, FJ, W[_W_HSTEP], J, bad):
+                    fw[F_T_JAC] = t_new
+                    iw[I_STATUS] = FAIL_JACOBIAN
+                    return
+                iw[I_JAC_FRESH] = 1
+                iw[I_LU_OK] = 0
+                continue
+            _set_step(D, iw, fw, 0.5 * h)
+            continue
+        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+        for i in range(n):
+            scale[i] = atol[i] + rtol * abs(y[i])
+        err = ERR_CONST[k] * _rms(d, scale)
+        if not (err <= 1.0):
+            factor = MIN_FACTOR if not np.isfinite(err) else max(MIN_FACTOR, safety * err ** (-1.0 / (k + 1)))
+            iw[I_NREJ] += 1
+            _set_step(D, iw, fw, factor * h)
+            continue
+        break
+    # accepted: new differences at t_new
+    fw[F_T] = t_new
+    iw[I_NSTEP] += 1
+    iw[I_EQUAL] += 1
+    iw[I_JAC_FRESH] = 0
+    for i in range(n):
+        D[k + 2, i] = d[i] - D[k + 1, i]
+        D[k + 1, i] = d[i]
+    for j in range(k, -1, -1):
+        for i in range(n):
+            D[j, i] += D[j + 1, i]
+    for i in range(n):
+        if not np.isfinite(D[0, i]):
+            bad[i] = 1
+            iw[I_STATUS] = FAIL_STATE
+    if iw[I_STATUS] != RUNNING:
+        return
+    done = t_new >= t_end
+    m = iw[I_FILLED]
+    while m < t_grid.shape[0] and (t_grid[m] <= t_new or done):
+        interpolate(D, k, (t_grid[m] - t_new) / h, Y_out[m])
+        m += 1
+    iw[I_FILLED] = m
+    if done:
+        iw[I_STATUS] = DONE
+        return
+    if iw[I_EQUAL] < k + 1:
+        return
+    # order selection: the step each of orders k-1, k, k+1 would allow
+    best = err ** (-1.0 / (k + 1))
+    new_k = k
+    if k > 1:
+        e_lo = ERR_CONST[k - 1] * _rms(D[k], scale)
+        f_lo = e_lo ** (-1.0 / k)
+        if f_lo > best:
+            best = f_lo
+            new_k = k - 1
+    if k < KMAX:
+        e_hi = ERR_CONST[k + 1] * _rms(D[k + 2], scale)
+        f_hi = e_hi ** (-1.0 / (k + 2))
+        if f_hi > best:
+            best = f_hi
+            new_k = k + 1
+    factor = min(MAX_FACTOR, safety * best)
+    iw[I_ORDER] = new_k
+    _set_step(D, iw, fw, factor * h)
+
+
+@_jit
+def advance(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad,
+            t_grid, Y_out, max_steps):
+    """Up to ``max_steps`` accepted steps (fewer if the integration ends or fails)."""
+    for _ in range(max_steps):
+        if iw[I_STATUS] != RUNNING:
+            return
+        step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out)
