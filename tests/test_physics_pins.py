@@ -1,0 +1,470 @@
+"""The production kernels (fastmath, fastrhs, atmosphere, mission) against physics worked out by hand.
+
+Each expected value here is computed in the test from the textbook relation it checks — ε-NTU,
+isentropic and polytropic relations, ideal-gas mixing and nozzle expansion, spool energy balances,
+open-volume mass and energy balances, the 1976 atmosphere tables — never taken from the model's
+own output. The kernels are called directly, so these tests pin what the solver runs.
+``tools/mutation_check.py`` proves it: every mutation in ``tools/mutations.toml`` fails one of them
+(or another physics test).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from ttt_cli.core import fastmath as fm
+from ttt_cli.core.constants import GAMMA_AIR, P_SL_PA, R_AIR_J_KG_K, T_SL_K
+from ttt_cli.core.engine import TurbofanDesign, steady_fuel_flow_and_slope, turbofan_state
+from ttt_cli.core.fluids import BUILTIN_FLUIDS, T_REF_K, constant_property_fluid
+from ttt_cli.core.maps import Map2D
+
+G = GAMMA_AIR
+K_ISEN = (G - 1.0) / G
+
+
+def one(v):
+    return np.array([float(v)])
+
+
+# ------------------------------------------------------------------------------------ fluids
+# Incropera & DeWitt, Table A.4, air at 1 atm: T K, cp J/(kg K), mu 1e-7 Pa s, k 1e-3 W/(m K)
+INCROPERA_AIR = [(300.0, 1007.0, 184.6, 26.3), (400.0, 1014.0, 230.1, 33.8), (500.0, 1030.0, 270.1, 40.7),
+                 (600.0, 1051.0, 305.8, 46.9)]
+
+
+@pytest.mark.parametrize("t, cp, mu, k", INCROPERA_AIR)
+def test_air_kernel_properties_against_incropera(t, cp, mu, k):
+    pk = BUILTIN_FLUIDS["air"]._pack
+    assert fm.f_cp(pk, t) == pytest.approx(cp, rel=5e-3)
+    assert fm._viscosity_clamped(pk, fm._clamp(pk, t)) == pytest.approx(mu * 1e-7, rel=5e-3)
+    assert fm._poly(pk, fm._O_K, t) == pytest.approx(k * 1e-3, rel=1e-2)
+    # ideal gas with R = R* / M_air
+    assert fm.f_density(pk, t, P_SL_PA) == pytest.approx(P_SL_PA / (8.314462618 / 0.0289644 * t), rel=1e-9)
+
+
+@pytest.mark.parametrize("name, temp_C, nu_cSt", [("jp8", 15.0, 1.9), ("pao", 40.0, 5.0), ("pao", 100.0, 1.7),
+                                                  ("turbine_oil", 100.0, 5.1)])
+def test_liquid_kernel_viscosity_against_data_sheets(name, temp_C, nu_cSt):
+    pk = BUILTIN_FLUIDS[name]._pack
+    t = temp_C + 273.15
+    nu = fm._viscosity_clamped(pk, fm._clamp(pk, t)) / fm.f_density(pk, t, 0.0)
+    assert nu * 1e6 == pytest.approx(nu_cSt, rel=0.04)
+
+
+def test_constant_property_enthalpy_is_cp_times_temperature_difference():
+    f = constant_property_fluid("c", 800.0, 2000.0, 5e-4, 0.12, t_min_K=200.0, t_max_K=500.0)
+    pk = f._pack
+    for t in (150.0, 250.0, 298.15, 480.0, 600.0):           # inside and outside the range
+        assert fm.f_enthalpy(pk, t) == pytest.approx(2000.0 * (t - T_REF_K), abs=1e-6)
+        assert fm.f_cp(pk, t) == 2000.0
+
+
+@pytest.mark.parametrize("name", sorted(BUILTIN_FLUIDS))
+def test_enthalpy_slope_is_cp_inside_and_beyond_the_fit(name):
+    pk = BUILTIN_FLUIDS[name]._pack
+    lo, hi = pk[fm._T_MIN], pk[fm._T_MAX]
+    for t in (lo - 30.0, 0.5 * (lo + hi), hi + 30.0):
+        dh = (fm.f_enthalpy(pk, t + 0.5) - fm.f_enthalpy(pk, t - 0.5)) / 1.0
+        assert dh == pytest.approx(fm.f_cp(pk, t), rel=1e-4)
+
+
+@pytest.mark.parametrize("name", sorted(BUILTIN_FLUIDS))
+def test_temperature_from_enthalpy_inverts_from_a_poor_guess(name):
+    pk = BUILTIN_FLUIDS[name]._pack
+    t = 0.5 * (pk[fm._T_MIN] + pk[fm._T_MAX])
+    assert fm.f_temp_from_enthalpy(pk, fm.f_enthalpy(pk, t), t - 15.0) == pytest.approx(t, abs=1e-3)
+
+
+# ------------------------------------------------------------------------------------ tube heat transfer
+def test_nusselt_laminar_dittus_boelter_and_blend_by_hand():
+    assert fm.nusselt_tube_scalar(1000.0, 7.0, True) == pytest.approx(3.66, rel=1e-12)
+    for re, pr in ((2.0e4, 5.0), (1.0e5, 0.7)):
+        assert fm.nusselt_tube_scalar(re, pr, True) == pytest.approx(0.023 * re ** 0.8 * pr ** 0.4, rel=1e-12)
+        assert fm.nusselt_tube_scalar(re, pr, False) == pytest.approx(0.023 * re ** 0.8 * pr ** 0.3, rel=1e-12)
+    # midway between Re 2300 and 10000: halfway between 3.66 and Dittus-Boelter at 10000
+    nu_t = 0.023 * 1e4 ** 0.8 * 5.0 ** 0.4
+    assert fm.nusselt_tube_scalar(6150.0, 5.0, True) == pytest.approx(0.5 * (3.66 + nu_t), rel=1e-12)
+
+
+# ------------------------------------------------------------------------------------ counterflow exchanger
+FA = constant_property_fluid("a", 800.0, 2000.0, 5e-4, 0.12)     # Pr 8.33
+FB = constant_property_fluid("b", 1000.0, 4000.0, 1e-3, 0.6)     # Pr 6.67
+D, TUBES, AREA, WALL_M, WALL_C, VOL_A, VOL_B = 0.005, 20, 0.9, 6.0, 900.0, 2.4e-3, 3.0e-3
+
+
+def _hx_kernel(x, ma, ta_in, mb, tb_in, n, pka=FA._pack, pkb=FB._pack, pa=0.0, geometry=None):
+    """One column of the exchanger kernel: (dx (3N,), (heat_to_a, heat_to_b, wall_to_a, wall_to_b, stored))."""
+    re_per, a_over_d, wall, va, vb = geometry or (4.0 / (math.pi * D * TUBES), AREA / n / D, WALL_M * WALL_C / n,
+                                                  VOL_A / n, VOL_B / n)
+    x = np.ascontiguousarray(np.asarray(x, dtype=float).reshape(-1, 1))
+    dx = np.empty_like(x)
+    scratch = [np.empty(n) for _ in range(6)]
+    out = fm._hx_col(x, dx, 0, 0, ma, ta_in, mb, tb_in, pa, 0.0, pka, pkb, n, re_per, a_over_d, wall, va, vb,
+                     *scratch)
+    return dx[:, 0], np.array(out)
+
+
+def _nu(re, pr, heating):
+    if re <= 2300.0:
+        return 3.66
+    nu_t = 0.023 * max(re, 1e4) ** 0.8 * pr ** (0.4 if heating else 0.3)
+    return 3.66 + min((re - 2300.0) / 7700.0, 1.0) * (nu_t - 3.66)
+
+
+def test_exchanger_node_derivatives_by_hand():
+    """Every node of a 3-node exchanger: film heat Nu k A/d ΔT, upwind enthalpy transport, ρVc
+    capacities, the wall losing what the streams gain; stream a flows 1→N, b flows N→1."""
+    n, ma, mb, ta_in, tb_in = 3, 0.5, 0.8, 360.0, 290.0
+    ta = np.array([352.0, 341.0, 330.0])
+    tb = np.array([316.0, 305.0, 296.0])
+    tw = np.array([344.0, 322.0, 336.0])          # node 3: the wall is hotter than stream a (heating)
+    x = np.concatenate([ta, tb, tw])
+    dx, out = _hx_kernel(x, ma, ta_in, mb, tb_in, n)
+    h_area = AREA / n / D
+    ra = 4 * ma / (math.pi * D * TUBES * 5e-4)
+    rb = 4 * mb / (math.pi * D * TUBES * 1e-3)
+    qa = np.array([_nu(ra, 2000 * 5e-4 / 0.12, tw[i] > ta[i]) * 0.12 * h_area * (tw[i] - ta[i]) for i in range(n)])
+    qb = np.array([_nu(rb, 4000 * 1e-3 / 0.6, tw[i] > tb[i]) * 0.6 * h_area * (tw[i] - tb[i]) for i in range(n)])
+    up_a = np.concatenate([[ta_in], ta[:-1]])
+    up_b = np.concatenate([tb[1:], [tb_in]])
+    ca = 800.0 * VOL_A / n * 2000.0
+    cb = 1000.0 * VOL_B / n * 4000.0
+    cw = WALL_M * WALL_C / n
+    np.testing.assert_allclose(dx[:n], (ma * 2000.0 * (up_a - ta) + qa) / ca, rtol=1e-10)
+    np.testing.assert_allclose(dx[n:2 * n], (mb * 4000.0 * (up_b - tb) + qb) / cb, rtol=1e-10)
+    np.testing.assert_allclose(dx[2 * n:], -(qa + qb) / cw, rtol=1e-10)
+    heat_a, heat_b, wall_a, wall_b, stored = out
+    assert heat_a == pytest.approx(ma * 2000.0 * (ta[-1] - ta_in), rel=1e-10)
+    assert heat_b == pytest.approx(mb * 4000.0 * (tb[0] - tb_in), rel=1e-10)
+    assert wall_a == pytest.approx(qa.sum(), rel=1e-10) and wall_b == pytest.approx(qb.sum(), rel=1e-10)
+    # first law for the whole exchanger: what is stored is what the streams bring in
+    assert stored == pytest.approx(-(heat_a + heat_b), rel=1e-9)
+    assert stored == pytest.approx(ca * dx[:n].sum() + cb * dx[n:2 * n].sum() + cw * dx[2 * n:].sum(), rel=1e-10)
+
+
+def test_exchanger_gas_stream_capacity_is_ideal_gas():
+    air = BUILTIN_FLUIDS["air"]
+    n, t, p = 2, 400.0, 2.0 * P_SL_PA
+    x = np.array([t, t, 300.0, 300.0, 350.0, 350.0])
+    dx, _ = _hx_kernel(x, 0.0, t, 0.0, 300.0, n, pka=air._pack, pa=p, geometry=(1.0, 1.0, 1.0, 1e-3, 1e-3))
+    q = 3.66 * air.conductivity_W_m_K(t) * 1.0 * (350.0 - t)         # stagnant: laminar film
+    rho = p / (R_AIR_J_KG_K * t)
+    assert dx[0] == pytest.approx(q / (rho * 1e-3 * fm.f_cp(air._pack, t)), rel=1e-9)
+
+
+def test_exchanger_steady_state_of_the_kernel_meets_eps_ntu():
+    """March the kernel's ODE to steady state (implicit Euler on its own Jacobian): with many nodes
+    the outlet temperatures approach the ε-NTU counterflow effectiveness."""
+    n, ma, mb, ta_in, tb_in = 40, 0.12, 0.09, 370.0, 290.0
+    x = np.concatenate([np.full(n, 330.0), np.full(n, 330.0), np.full(n, 330.0)])
+
+    def f(z):
+        return _hx_kernel(z, ma, ta_in, mb, tb_in, n)[0]
+
+    for _ in range(40):                        # Newton on f(x) = 0 (the system is nearly linear)
+        f0 = f(x)
+        jac = np.empty((x.size, x.size))
+        for j in range(x.size):
+            e = np.zeros(x.size)
+            e[j] = 1e-4
+            jac[:, j] = (f(x + e) - f0) / 1e-4
+        step = np.linalg.solve(jac, -f0)
+        x = x + step
+        if np.max(np.abs(step)) < 1e-9:
+            break
+    ra, rb = 4 * ma / (math.pi * D * TUBES * 5e-4), 4 * mb / (math.pi * D * TUBES * 1e-3)
+    ha = _nu(ra, 2000 * 5e-4 / 0.12, False) * 0.12 / D            # a is cooled, b heated
+    hb = _nu(rb, 4000 * 1e-3 / 0.6, True) * 0.6 / D
+    ua = AREA / (1.0 / ha + 1.0 / hb)
+    c_a, c_b = ma * 2000.0, mb * 4000.0
+    cmin, cmax = min(c_a, c_b), max(c_a, c_b)
+    ntu, cr = ua / cmin, cmin / cmax
+    eps = (1 - math.exp(-ntu * (1 - cr))) / (1 - cr * math.exp(-ntu * (1 - cr)))
+    q = eps * cmin * (ta_in - tb_in)
+    assert c_a * (ta_in - x[n - 1]) == pytest.approx(q, rel=0.01)
+    assert c_b * (x[n] - tb_in) == pytest.approx(q, rel=0.01)
+
+
+# ------------------------------------------------------------------------------------ bilinear maps
+GX = np.array([0.0, 1.0, 3.0, 7.0])          # non-uniform grids
+GY = np.array([1.0, 2.0, 5.0])
+
+
+def _plane(x, y, r):
+    return (1.0 + 2.0 * x - 0.5 * y + 0.25 * x * y) if r == 0 else (3.0 - x + 4.0 * y - 0.1 * x * y)
+
+
+def _zflat():
+    return np.array([[_plane(x, y, r) for x in GX for y in GY] for r in (0, 1)])
+
+
+def test_bilinear_map_reproduces_bilinear_data_on_a_nonuniform_grid():
+    z = _zflat()
+    pts = [(0.5, 1.5), (2.2, 4.1), (5.5, 1.2), (6.9, 4.9), (1.0, 2.0)]
+    xs, ys = np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+    tables = tuple(np.array([[_plane(x, y, r) for y in GY] for x in GX]) for r in (0, 1))
+    m = Map2D(GX, GY, tables)
+    v = m(xs, ys)
+    for c, (x, y) in enumerate(pts):
+        for r in (0, 1):
+            assert v[r][c] == pytest.approx(_plane(x, y, r), rel=1e-12)
+            assert fm.map2_scalar(GX, GY, z, x, y)[r] == pytest.approx(_plane(x, y, r), rel=1e-12)
+    # clamped outside the grid
+    assert m(np.array([9.0]), np.array([0.0]))[0][0] == pytest.approx(_plane(7.0, 1.0, 0))
+
+
+def test_map_pump_hydraulic_and_shaft_power_by_hand():
+    fluid = constant_property_fluid("c", 820.0, 2100.0, 1e-3, 0.12)
+    z = np.array([[_plane(x, y, 0) for x in GX for y in GY]])
+    speed, pr, p_in, eta, t = 2.5, 3.5, 2.0e5, 0.6, 310.0
+    m, w_hyd, shaft, t_out = fm._map_pump_col(GX, GY, z, fluid._pack, t, speed, pr, p_in, eta)
+    mdot = _plane(speed, pr, 0)
+    assert m == pytest.approx(mdot, rel=1e-12)
+    assert w_hyd == pytest.approx(mdot * p_in * (pr - 1.0) / 820.0, rel=1e-12)     # ṁ Δp / ρ
+    assert shaft == pytest.approx(w_hyd / eta, rel=1e-12)
+    assert t_out == pytest.approx(t + shaft / (mdot * 2100.0), rel=1e-9)           # all shaft work heats
+
+
+# ------------------------------------------------------------------------------------ turbofan cycle
+DESIGN = TurbofanDesign()
+SEPARATE = replace(DESIGN, mixed_exhaust=False)
+# (N, T0, p0, M0, bleed, power): part power at altitude, and near design at sea level
+POINTS = [(0.86, 236.0, 30000.0, 0.8, 0.4, 120e3), (0.97, 288.15, 101325.0, 0.3, 0.0, 0.0),
+          (0.70, 250.0, 50000.0, 0.5, 0.2, 60e3)]
+
+
+def _state(design, n, t0, p0, m0, bleed, power):
+    s = turbofan_state(np.array([n]), t0, p0, m0, design, bleed_kg_s=bleed, power_offtake_W=power)
+    return type(s)(*(np.asarray(v).reshape(-1)[0] for v in s))
+
+
+def _eff(design, s):
+    x = design.efficiency_speed_falloff
+    return 1.0 - x * (1.0 - s.corrected_speed) ** 2, 1.0 - x * (1.0 - s.fan_corrected_speed) ** 2
+
+
+@pytest.mark.parametrize("design", [DESIGN, SEPARATE], ids=["mixed", "separate"])
+@pytest.mark.parametrize("pt", POINTS)
+def test_cycle_inlet_compression_and_spool_energy_balances(design, pt):
+    n, t0, p0, m0, bleed, power = pt
+    d = design
+    s = _state(d, *pt)
+    cp, cpt, gt = d.cp_air_J_kg_K, d.cp_gas_J_kg_K, d.gamma_gas
+    # isentropic ram, subsonic inlet recovery
+    assert s.Tt2_K == pytest.approx(t0 * (1 + 0.5 * (G - 1) * m0 ** 2), rel=1e-12)
+    assert s.Pt2_Pa == pytest.approx(d.inlet_recovery_max * p0 * (s.Tt2_K / t0) ** (G / (G - 1)), rel=1e-12)
+    assert s.corrected_speed == pytest.approx(n / math.sqrt(s.Tt2_K / T_SL_K), rel=1e-12)
+    # bypass ratio schedule BPR = BPR_d Nc^-c
+    assert s.bypass_airflow_kg_s / s.core_airflow_kg_s == pytest.approx(
+        d.bypass_ratio * s.corrected_speed ** -d.bpr_speed_exponent, rel=1e-10)
+    # polytropic compression with the speed falloff of efficiency (fan on NLc, HPC on Nc)
+    eff_hp, eff_lp = _eff(d, s)
+    ex = G / (G - 1)
+    assert s.Pt13_Pa / s.Pt2_Pa == pytest.approx((s.Tt13_K / s.Tt2_K) ** (ex * d.fan_polytropic_efficiency * eff_lp),
+                                                 rel=1e-10)
+    assert s.Pt3_Pa / s.Pt13_Pa == pytest.approx(
+        (s.Tt3_K / s.Tt13_K) ** (ex * d.compressor_polytropic_efficiency * eff_hp), rel=1e-10)
+    # burner: (1 + f) cpt Tt4 = cp Tt3 + eta_b LHV f, f on the core flow after the bleed
+    w_burn = s.core_airflow_kg_s - bleed
+    f = s.fuel_flow_kg_s / w_burn
+    assert f == pytest.approx(s.fuel_air_ratio, rel=1e-12)
+    assert (1 + f) * cpt * s.Tt4_K == pytest.approx(cp * s.Tt3_K + d.burner_efficiency * d.fuel_lower_heating_value_J_kg * f,
+                                                    rel=1e-10)
+    # HP spool: turbine work = HPC work + shaft offtake; LP spool: turbine work = fan work on all air
+    w4 = w_burn + s.fuel_flow_kg_s
+    w2 = s.core_airflow_kg_s + s.bypass_airflow_kg_s
+    eta_m = d.mechanical_efficiency
+    assert eta_m * w4 * cpt * (s.Tt4_K - s.Tt45_K) == pytest.approx(
+        s.core_airflow_kg_s * cp * (s.Tt3_K - s.Tt13_K) + power, rel=1e-10)
+    assert eta_m * w4 * cpt * (s.Tt45_K - s.Tt5_K) == pytest.approx(w2 * cp * (s.Tt13_K - s.Tt2_K), rel=1e-10)
+    # polytropic expansion through both turbines and the burner loss
+    ex_t = gt / ((gt - 1) * d.turbine_polytropic_efficiency)
+    assert s.Pt5_Pa == pytest.approx(s.Pt3_Pa * d.burner_pressure_ratio * (s.Tt45_K / s.Tt4_K) ** (ex_t / eff_hp)
+                                     * (s.Tt5_K / s.Tt45_K) ** (ex_t / eff_lp), rel=1e-10)
+    # bearing sumps: buffer air plus a fraction of the gap to the local gas path
+    assert s.hpt_bearing_K == pytest.approx(s.Tt3_K + d.hpt_bearing_gap_fraction * (s.Tt45_K - s.Tt3_K), rel=1e-12)
+    assert s.lpt_bearing_K == pytest.approx(s.Tt13_K + d.lpt_bearing_gap_fraction * (s.Tt5_K - s.Tt13_K), rel=1e-12)
+
+
+def _convergent_gross(mdot, tt, pt, p0, g, cp, cv):
+    """Convergent nozzle from first principles: sonic exit above the critical ratio, with the exit
+    area from continuity and the pressure thrust A9 (p9 - p0)."""
+    r = cp * (g - 1) / g
+    crit = ((g + 1) / 2) ** (g / (g - 1))
+    if pt / p0 <= crit:
+        return cv * mdot * math.sqrt(2 * cp * tt * (1 - (p0 / pt) ** ((g - 1) / g)))
+    t9 = 2 * tt / (g + 1)
+    v9 = math.sqrt(g * r * t9)
+    p9 = pt / crit
+    a9 = mdot * r * t9 / (p9 * v9)
+    return cv * mdot * v9 + a9 * (p9 - p0)
+
+
+@pytest.mark.parametrize("pt", POINTS)
+def test_net_thrust_from_ideal_mixing_and_nozzle_expansion(pt):
+    n, t0, p0, m0, bleed, power = pt
+    v0 = m0 * math.sqrt(G * R_AIR_J_KG_K * t0)
+    cv = DESIGN.nozzle_velocity_coefficient
+    # mixed exhaust: mass-weighted enthalpy and gas constant, expanded to ambient
+    d, s = DESIGN, _state(DESIGN, *pt)
+    cp, cpt, gt = d.cp_air_J_kg_K, d.cp_gas_J_kg_K, d.gamma_gas
+    w4 = s.core_airflow_kg_s - bleed + s.fuel_flow_kg_s
+    wb = s.bypass_airflow_kg_s
+    w6 = w4 + wb
+    cp6 = (w4 * cpt + wb * cp) / w6
+    r6 = (w4 * cpt * (gt - 1) / gt + wb * cp * (G - 1) / G) / w6
+    tt6 = (w4 * cpt * s.Tt5_K + wb * cp * s.Tt13_K) / (w6 * cp6)
+    npr6 = s.nozzle_pressure_ratio
+    assert npr6 * p0 == pytest.approx(d.mixer_pressure_ratio * (w4 * s.Pt5_Pa + wb * s.Pt13_Pa) / w6, rel=1e-12)
+    gross = w6 * cv * math.sqrt(2 * cp6 * tt6 * (1 - npr6 ** (-r6 / cp6)))
+    w2 = s.core_airflow_kg_s + wb
+    assert s.net_thrust_N == pytest.approx(gross - w2 * v0, rel=1e-10)
+    # separate exhaust: two convergent nozzles
+    d, s = SEPARATE, _state(SEPARATE, *pt)
+    w4 = s.core_airflow_kg_s - bleed + s.fuel_flow_kg_s
+    gross = (_convergent_gross(w4, s.Tt5_K, s.Pt5_Pa, p0, gt, cpt, cv)
+             + _convergent_gross(s.bypass_airflow_kg_s, s.Tt13_K, s.Pt13_Pa, p0, G, cp, cv))
+    assert s.net_thrust_N == pytest.approx(gross - (s.core_airflow_kg_s + s.bypass_airflow_kg_s) * v0, rel=1e-10)
+
+
+def test_a_choked_core_nozzle_is_exercised():
+    s = _state(SEPARATE, 1.0, T_SL_K, P_SL_PA, 0.0, 0.0, 0.0)
+    assert s.core_pressure_ratio > ((SEPARATE.gamma_gas + 1) / 2) ** (SEPARATE.gamma_gas / (SEPARATE.gamma_gas - 1))
+
+
+@pytest.mark.parametrize("pt", POINTS)
+def test_steady_fuel_flow_kernel_is_the_cycle_fuel_flow_and_its_derivative(pt):
+    n, t0, p0, m0, bleed, _ = pt
+    wf, slope = (float(np.asarray(v).reshape(-1)[0])
+                 for v in steady_fuel_flow_and_slope(np.array([n]), t0, p0, m0, DESIGN, bleed_kg_s=bleed))
+    assert wf == pytest.approx(_state(DESIGN, n, t0, p0, m0, bleed, 0.0).fuel_flow_kg_s, rel=1e-10)
+    h = 1e-5
+    fd = (_state(DESIGN, n + h, t0, p0, m0, bleed, 0.0).fuel_flow_kg_s
+          - _state(DESIGN, n - h, t0, p0, m0, bleed, 0.0).fuel_flow_kg_s) / (2 * h)
+    assert slope == pytest.approx(fd, rel=1e-6)
+
+
+def test_spool_limits_idle_schedule_and_tt4_limit():
+    d = DESIGN
+
+    def limits(t0, m0):
+        return fm._spool_limits_col(t0, m0, d._kernel_params, d._limit_params)
+
+    assert limits(288.15, 0.0)[0] == pytest.approx(d.idle_speed)
+    assert limits(288.15, 0.3)[0] == pytest.approx(0.5 * (d.idle_speed + d.flight_idle_speed))
+    assert limits(250.0, 0.9)[0] == pytest.approx(d.flight_idle_speed)
+    # a hot, fast sea-level point: the turbine-inlet temperature limit binds below the mechanical one
+    t0, m0 = 310.0, 0.9
+    n_max = limits(t0, m0)[1]
+    assert n_max < d.max_physical_speed
+    assert _state(d, n_max, t0, P_SL_PA, m0, 0.0, 0.0).Tt4_K == pytest.approx(d.tt4_max_K, rel=1e-10)
+
+
+# ------------------------------------------------------------------------------------ PI, orifice, turbomachines
+def test_pi_controller_back_calculation_by_hand():
+    kp, ki = 2.0, 0.5                                    # tracking time kp/ki = 4 s
+    assert fm.pi_scalar(0.1, 0.3, kp, ki, 0.0, 1.0) == pytest.approx((0.5, 0.05))
+    u, di = fm.pi_scalar(0.4, 0.9, kp, ki, 0.0, 1.0)     # raw 1.7, saturated at 1
+    assert u == 1.0 and di == pytest.approx(0.5 * 0.4 + (1.0 - 1.7) / 4.0)
+    u, di = fm.pi_scalar(-0.5, 0.2, kp, ki, 0.0, 1.0)    # raw -0.8, saturated at 0
+    assert u == 0.0 and di == pytest.approx(0.5 * -0.5 + 0.8 / 4.0)
+
+
+def _psi(pr):
+    crit = (2 / (G + 1)) ** (G / (G - 1))
+    if pr <= crit:
+        pr = crit
+    return math.sqrt(2 * G / (G - 1) * (pr ** (2 / G) - pr ** ((G + 1) / G)))
+
+
+def test_orifice_choked_and_subsonic_flow_by_hand():
+    assert (2 / (G + 1)) ** (G / (G - 1)) == pytest.approx(0.528282, rel=1e-6)      # critical ratio
+    assert _psi(0.3) == pytest.approx(math.sqrt(G) * (2 / (G + 1)) ** ((G + 1) / (2 * (G - 1))), rel=1e-12)
+    area, p_up, t_up = 2e-4, 4e5, 500.0
+    for ratio in (0.2, 0.55, 0.8, 0.95):
+        expect = area * p_up / math.sqrt(R_AIR_J_KG_K * t_up) * _psi(ratio)
+        assert fm.psi_scalar(ratio) == pytest.approx(_psi(ratio), rel=1e-12)
+        assert fm.orifice_scalar(area, p_up, t_up, ratio * p_up) == pytest.approx(expect, rel=1e-12)
+        assert fm.orifice_scalar(area, ratio * p_up, t_up, p_up) == pytest.approx(-expect, rel=1e-12)
+
+
+CONST_GX, CONST_GY = np.array([0.0, 1e5]), np.array([1.0, 10.0])
+
+
+def _const_map(wc, eta):
+    return np.array([[wc] * 4, [eta] * 4])
+
+
+def test_compressor_and_turbine_scalars_isentropic_relations():
+    cp, w = 1004.7, 4000.0
+    t_in, p_in, p_out = 300.0, 1.5e5, 4.5e5
+    m, t_out, power = fm.compressor_scalar(CONST_GX, CONST_GY, _const_map(0.7, 0.8), w, t_in, p_in, p_out, cp)
+    assert m == pytest.approx(0.7 * (p_in / P_SL_PA) / math.sqrt(t_in / T_SL_K), rel=1e-12)
+    assert t_out == pytest.approx(t_in * (1 + ((p_out / p_in) ** K_ISEN - 1) / 0.8), rel=1e-12)
+    assert power == pytest.approx(m * cp * (t_out - t_in), rel=1e-12)
+    t_in, p_in, p_out = 700.0, 4.0e5, 1.2e5
+    m, t_out, power = fm.turbine_scalar(CONST_GX, CONST_GY, _const_map(0.3, 0.85), w, t_in, p_in, p_out, cp)
+    assert m == pytest.approx(0.3 * (p_in / P_SL_PA) / math.sqrt(t_in / T_SL_K), rel=1e-12)
+    assert t_out == pytest.approx(t_in * (1 - 0.85 * (1 - (p_in / p_out) ** -K_ISEN)), rel=1e-12)
+    assert power == pytest.approx(m * cp * (t_in - t_out), rel=1e-12)
+
+
+def test_ipp_kernel_balances_by_hand():
+    """The IPP column with constant maps and constant-cp air: cascade PI, valve and exhaust orifices,
+    plenum mass balances, adiabatic low-side volume, cockpit effectiveness, shaft power balance."""
+    cp = 1004.7
+    air = constant_property_fluid("cp-air", 1.0, cp, 1.8e-5, 0.026)
+    (set_k, kpt, kit, wmin, wmax, kps, kis, fmax, kpf, kif, varea, earea, v1, v2, vhi, vlo, fanf, cab_ua, cab_c,
+     loss, wdes, inertia) = (290.0, 50.0, 5.0, 2000.0, 7000.0, 1e-4, 1e-4, 0.8, 2.0, 1.0, 1.5e-3, 2e-3, 0.01,
+                             0.02, 0.03, 0.04, 0.1, 80.0, 5e4, 2000.0, 6000.0, 0.05)
+    pm = np.array([set_k, kpt, kit, wmin, wmax, kps, kis, fmax, kpf, kif, varea, earea, v1, v2, vhi, vlo, fanf,
+                   cab_ua, cab_c, loss, wdes, inertia, cp])
+    w, p1, p2, p_hi, p_lo, t_lo, t_cab, i_t, i_s, i_f = 5000.0, 3.0e5, 1.3e5, 3.2e5, 1.1e5, 295.0, 300.0, 4800.0, 0.2, 0.9
+    x = np.array([[w, p1, p2, p_hi, p_lo, t_lo, t_cab, i_t, i_s, i_f]]).T
+    p0, t3, p3, lca, t_h, bypass, load, t_ret = 4e4, 650.0, 9e5, 291.0, 380.0, 30.0, 3000.0, 310.0
+    wc_pt, eta_pt, wc_c, eta_c, wc_t, eta_t = 0.25, 0.8, 0.9, 0.75, 0.95, 0.82
+    dx = np.empty_like(x)
+    o = np.empty(fm.N_IPP_OUT)
+    fm._ipp_col(x, dx, 0, 0, p0, t3, p3, lca, t_h, bypass, load, t_ret, pm, air._pack,
+                CONST_GX, CONST_GY, _const_map(wc_pt, eta_pt), CONST_GX, CONST_GY, _const_map(wc_c, eta_c),
+                CONST_GX, CONST_GY, _const_map(wc_t, eta_t), o)
+    dx = dx[:, 0]
+    R = R_AIR_J_KG_K
+
+    def pi(e, integ, kp, ki, lo, hi):
+        raw = kp * e + integ
+        u = min(max(raw, lo), hi)
+        return u, ki * e + (u - raw) / (kp / ki)
+
+    def orifice(area, pu, tu, pd):
+        return area * pu / math.sqrt(R * tu) * _psi(pd / pu)
+
+    w_dem, d_it = pi(lca - set_k, i_t, kpt, kit, wmin, wmax)
+    m_dem, d_is = pi(w_dem - w, i_s, kps, kis, 0.0, fmax)
+    pt_m = wc_pt * (p1 / P_SL_PA) / math.sqrt(t3 / T_SL_K)
+    pt_t = t3 * (1 - eta_pt * (1 - (p1 / p2) ** -K_ISEN))
+    valve, d_if = pi(m_dem - pt_m, i_f, kpf, kif, 0.0, 1.0)
+    m_valve = orifice(valve * varea, p3, t3, p1)
+    m_exh = orifice(earea, p2, pt_t, p0)
+    cc_m = wc_c * (p_lo / P_SL_PA) / math.sqrt(t_lo / T_SL_K)
+    cc_t = t_lo * (1 + ((p_hi / p_lo) ** K_ISEN - 1) / eta_c)
+    m_loop = wc_t * (p_hi / P_SL_PA) / math.sqrt(t_h / T_SL_K)
+    t_cold = t_h * (1 - eta_t * (1 - (p_hi / p_lo) ** -K_ISEN))
+    c_air = m_loop * cp
+    q_cab = (1 - math.exp(-cab_ua / c_air)) * c_air * (t_cab - t_cold)        # effectiveness of a C_r = 0 node
+    p_net = (pt_m * cp * (t3 - pt_t) + m_loop * cp * (t_h - t_cold) - cc_m * cp * (cc_t - t_lo)
+             - loss * (w / wdes) ** 2)
+    expect = [p_net / (inertia * w),                                           # J w dw/dt = P_net
+              R * t3 / v1 * (m_valve - pt_m), R * pt_t / v2 * (pt_m - m_exh),   # isothermal plenums
+              R * cc_t / vhi * (cc_m - m_loop),
+              G * R / vlo * (m_loop * t_ret - cc_m * t_lo),                     # adiabatic open volume
+              R * t_lo / (p_lo * vlo) * (m_loop * (G * t_ret - t_lo) - cc_m * (G - 1) * t_lo),
+              (load - q_cab) / cab_c, d_it, d_is, d_if]
+    np.testing.assert_allclose(dx, expect, rtol=1e-9)
+    assert q_cab > 0 and 0.0 < valve < 1.0 and m_exh > 0.0          # no clipping hides a term
+    assert o[2] == pytest.approx(pt_m) and o[4] == pytest.approx(m_valve) and o[8] == pytest.approx(m_loop)
+    assert o[13] == pytest.approx(fanf * bypass)
+    assert o[14] == pytest.approx(t_cold + q_cab / c_air, rel=1e-9)       # cockpit outlet: the air warmed by q_cab
