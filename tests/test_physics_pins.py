@@ -468,3 +468,278 @@ def test_ipp_kernel_balances_by_hand():
     assert o[2] == pytest.approx(pt_m) and o[4] == pytest.approx(m_valve) and o[8] == pytest.approx(m_loop)
     assert o[13] == pytest.approx(fanf * bypass)
     assert o[14] == pytest.approx(t_cold + q_cab / c_air, rel=1e-9)       # cockpit outlet: the air warmed by q_cab
+
+
+# ------------------------------------------------------------------------------------ the assembled aircraft
+FT = 0.3048
+R_EARTH = 6356766.0                       # 1976 standard: effective Earth radius (m)
+R76 = 8.31432 / 0.0289644                 # 1976 standard: R* / M0 = 287.0531 J/(kg K)
+
+
+@pytest.fixture(scope="module")
+def climbing_aircraft():
+    """The default aircraft on a straight climbing acceleration through the drag-rise Mach number, on
+    a hot day, and a state away from every equilibrium with no controller saturated."""
+    import ttt_cli
+    from ttt_cli.api import build_model
+    params = ttt_cli.load_params().with_table("Mission", {"time": [0.0, 10.0], "mach": [0.70, 0.95],
+                                                          "altitude": [5000.0, 25000.0]})   # minutes, ft
+    params = params.with_overrides({"environment.temp_offset": (12.0, "K")})
+    return build_model(params)
+
+
+def _state_for(m, t, mach, n, fuel_mass):
+    """Initial state with chosen spool speed, fuel mass and temperatures spread out, and with the
+    engine and bypass integrators set so that neither controller saturates (worked out by hand)."""
+    y = m.initial_state().astype(float)
+    names = [s.name for s in m.state_specs]
+    ix = {k: names.index(k) for k in names}
+    y[ix["engine.spool_speed"]] = n
+    y[ix["fuel.mass"]] = fuel_mass
+    y[ix["fuel.tank_temp"]] = 301.0
+    y[ix["oil.sump_temp"]] = 372.0
+    y[ix["pao.reservoir_temp"]] = 318.0
+    for j, base in zip(range(1, 4), (0.0, 4.0, 8.0)):
+        y[ix[f"hx.pao_fuel.T_a_{j}"]] = 322.0 - base
+        y[ix[f"hx.pao_fuel.T_b_{j}"]] = 312.0 - base
+        y[ix[f"hx.pao_fuel.T_w_{j}"]] = 316.0 - base
+        y[ix[f"hx.oil_fuel.T_a_{j}"]] = 368.0 - 2 * base
+        y[ix[f"hx.oil_fuel.T_b_{j}"]] = 330.0 - 2 * base
+        y[ix[f"hx.oil_fuel.T_w_{j}"]] = 345.0 - 2 * base
+        y[ix[f"hx.pao_air.T_a_{j}"]] = 300.0 - base
+        y[ix[f"hx.pao_air.T_b_{j}"]] = 285.0 - base
+        y[ix[f"hx.pao_air.T_w_{j}"]] = 292.0 - base
+    y[ix["control.ftms_bypass.integrator"]] = 0.5
+    return y, ix
+
+
+def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft):
+    """The whole-aircraft kernel against the flight physics and the component balances assembled by
+    hand: point-mass climb (D + W sin γ + m dV/dt), thrust controller, spool lag, tank mass and
+    energy, fuel bypass mixing, oil and PAO loop energy balances, the wiring of the four exchangers
+    and the IPP, and the heat loads of each sink."""
+    from ttt_cli.core.atmosphere import atmosphere
+    from ttt_cli.core.engine import max_spool_speed, idle_spool_speed
+    m = climbing_aircraft
+    t, n, fuel_mass = 450.0, 0.9, 3000.0
+    y, ix = _state_for(m, t, None, n, fuel_mass)
+    count = m.propulsion.count
+    # --- flight condition: the straight-line schedule, the 1976 troposphere plus the hot-day offset
+    h = (5000.0 + 20000.0 * t / 600.0) * FT
+    dh = 20000.0 * FT / 600.0
+    mach, dmach = 0.70 + 0.25 * t / 600.0, 0.25 / 600.0
+    std = atmosphere(h)
+    t0 = std.temperature_K + 12.0
+    p0 = std.pressure_Pa
+    rho = p0 / (R76 * t0)
+    a = math.sqrt(1.4 * R76 * t0)
+    dadh = a / (2 * t0) * -6.5e-3 * (R_EARTH / (R_EARTH + h)) ** 2     # dT/dz = L (dH/dz)
+    v = mach * a
+    dv = dmach * a + mach * dadh * dh
+    q = 0.5 * rho * v * v
+    sin_g = dh / v
+    cos_g = math.sqrt(1 - sin_g ** 2)
+    # --- point-mass flight: lift = W cos γ; demand = D + W sin γ + m dV/dt
+    fl = m.flight
+    s_wing = fl.aero["wing_area_m2"]
+    mass = fl.zero_fuel_mass_kg + fuel_mass
+    weight = mass * 9.80665
+    cl = weight * cos_g / (q * s_wing)
+    assert mach > fl.aero["drag_rise_mach"] and sin_g > 0.02 and dv > 0.05
+    cd = (fl.aero["cd0"] + fl.aero["induced_drag_factor"] * cl ** 2
+          + fl.aero["drag_rise_slope"] * (mach - fl.aero["drag_rise_mach"]) ** 2)
+    demand = q * s_wing * cd + weight * (sin_g + dv / 9.80665)
+    # --- engine: cycle at the state's spool speed, thrust controller, first-order spool lag
+    eng = m.propulsion.model
+    d = eng.design
+    st = _state(d, n, t0, p0, mach, 0.0, 0.0)
+    n_idle = float(idle_spool_speed(t0, p0, mach, d))
+    n_max = float(max_spool_speed(t0, p0, mach, d))
+    f_max = _state(d, n_max, t0, p0, mach, 0.0, 0.0)
+    f_idle = _state(d, n_idle, t0, p0, mach, 0.0, 0.0)
+    assert n_idle < n < n_max and min(f_idle.net_thrust_N, 0.0) < demand / count < f_max.net_thrust_N
+    e = (demand / count - st.net_thrust_N) / eng.sls_thrust_N * eng.design_fuel_flow_kg_s
+    gains = eng.gains
+    wf = 0.5 * (f_idle.fuel_flow_kg_s + f_max.fuel_flow_kg_s)       # the integrator puts the command here
+    y[ix["engine.fuel_integrator"]] = wf - gains.kp * e
+    wf_ss, slope = (float(np.asarray(u).reshape(-1)[0]) for u in steady_fuel_flow_and_slope(np.array([n]), t0, p0, mach, d))
+
+    dy = m.rhs(t, y)
+    assert m._fused not in (None, False)             # the compiled whole-aircraft kernel answered
+
+    def close(name, expect, rel=1e-6):       # (the model takes da/dh over ±1 m: demand agrees to ~1e-8)
+        assert dy[ix[name]] == pytest.approx(expect, rel=rel), name
+
+    close("engine.fuel_integrator", gains.ki_1_s * e, rel=1e-6)      # the model takes da/dh over ±1 m
+    close("engine.spool_speed", (wf - wf_ss) / (slope * d.spool_time_constant_s))
+    close("fuel.mass", -count * wf)
+    # --- heat loads of each sink at time t, from the load tables
+    loads = {"pao": 0.0, "fuel": 0.0, "air": 0.0}
+    for _name, _group, sink, lx, ly in m.heat_loads.loads:
+        loads[sink] += float(np.interp(t, lx, ly))
+    # --- fuel system: map pump per engine, bypass valve PI, mixing by enthalpy, tank balance
+    fuel, oil, pao = m.fuel, m.oil, m.pao
+    pk_f, pk_o, pk_p = fuel.fluid._pack, oil.fluid._pack, pao.fluid._pack
+
+    def pump(spec, temp, speed):
+        mp = spec.map
+        return fm._map_pump_col(mp._gx, mp._gy, mp._zflat, spec.fluid._pack, temp, speed, spec.pr, spec.p_in, spec.eta)
+
+    lca = y[ix["hx.pao_air.T_a_3"]]                      # PAO leaves the PAO/air exchanger at node N
+    m_f, _, _, t_pump = pump(fuel.pump, y[ix["fuel.tank_temp"]], fuel.pump.gear_ratio * n)
+    m_total = count * m_f
+    valve, d_valve = fm.pi_scalar(fuel.setpoint_K - lca, 0.5, fuel.kp, fuel.ki, 0.0, 1.0)
+    assert 0.0 < valve < 1.0
+    close("control.ftms_bypass.integrator", d_valve)
+    m_hx = (1.0 - valve) * m_total                       # valve open = fuel bypasses the PAO/fuel exchanger
+    h_mix = (m_hx * fm.f_enthalpy(pk_f, y[ix["hx.pao_fuel.T_b_1"]]) + (m_total - m_hx) * fm.f_enthalpy(pk_f, t_pump)) / m_total
+    t_mix = fm.f_temp_from_enthalpy(pk_f, h_mix, t_pump)
+    recirc = m_total - count * wf
+    assert recirc > 0.0
+    t_tank, t_feed = y[ix["fuel.tank_temp"]], y[ix["hx.oil_fuel.T_b_1"]]
+    close("fuel.tank_temp", (recirc * (fm.f_enthalpy(pk_f, t_feed) - fm.f_enthalpy(pk_f, t_tank)) + loads["fuel"])
+          / (fuel_mass * fm.f_cp(pk_f, t_tank)))
+    # --- oil: sump heated by the four bearings (UA to the station temperatures), cooled by the oil/fuel HX
+    t_oil = y[ix["oil.sump_temp"]]
+    m_o, _, _, t_pump_o = pump(oil.pump, t_oil, oil.pump.gear_ratio * n)
+    bearings = (st.fan_bearing_K, st.compressor_bearing_K, st.hpt_bearing_K, st.lpt_bearing_K)
+    assert st.fan_bearing_K == st.Tt13_K and st.compressor_bearing_K == st.Tt3_K
+    q_b = sum(ua * (tb - t_oil) for ua, tb in zip(oil.ua, bearings))
+    close("oil.sump_temp", (m_o * (fm.f_enthalpy(pk_o, y[ix["hx.oil_fuel.T_a_3"]]) - fm.f_enthalpy(pk_o, t_oil)) + q_b)
+          / (oil.mass_kg * fm.f_cp(pk_o, t_oil)))
+    # --- PAO: the LCA load heats the loop between the PAO/air exchanger and the reservoir
+    t_pao = y[ix["pao.reservoir_temp"]]
+    m_p, _, _, t_pump_p = pump(pao.pump, t_pao, pao.pump.speed)
+    close("pao.reservoir_temp", m_p * (fm.f_enthalpy(pk_p, lca) + loads["pao"] / m_p - fm.f_enthalpy(pk_p, t_pao))
+          / (pao.mass_kg * fm.f_cp(pk_p, t_pao)))
+    # --- IPP column fed by the engine's bleed and bypass air, then the four exchangers as wired
+    ipp = m.ipp
+    sl = m.slices["ipp"]
+    x_ipp = np.ascontiguousarray(y[sl].reshape(-1, 1))
+    dx_ipp = np.empty_like(x_ipp)
+    o = np.empty(fm.N_IPP_OUT)
+    maps = [a for mp in (ipp.pt_map, ipp.clc_map, ipp.clt_map) for a in (mp._gx, mp._gy, mp._zflat)]
+    fm._ipp_col(x_ipp, dx_ipp, 0, 0, p0, st.Tt3_K, st.Pt3_Pa, lca, y[ix["hx.loop_fan.T_a_3"]],
+                st.bypass_airflow_kg_s, loads["air"], y[ix["hx.pao_air.T_b_1"]], ipp._kernel_params, ipp.air._pack,
+                *maps, o)
+    np.testing.assert_allclose(dy[sl], dx_ipp[:, 0], rtol=1e-9)
+    m_loop = o[8]
+    inlets = {"pao_fuel": ((m_p, t_pump_p, pao.pump.p_in * pao.pump.pr), (m_hx, t_pump, fuel.pump.p_in * fuel.pump.pr)),
+              "oil_fuel": ((m_o, t_pump_o, oil.pump.p_in * oil.pump.pr), (m_f, t_mix, fuel.pump.p_in * fuel.pump.pr)),
+              "pao_air": ((m_p, y[ix["hx.pao_fuel.T_a_3"]], pao.pump.p_in * pao.pump.pr), (m_loop, o[14], o[19])),
+              "loop_fan": ((m_loop, o[12], o[18]), (ipp.fan_fraction * st.bypass_airflow_kg_s, st.Tt13_K, st.Pt13_Pa))}
+    for b in m.hx_blocks:
+        hx = b.model
+        (ma, ta, pa), (mb, tb, pb) = inlets[b.key]
+        sl = m.slices[b.name]
+        xb = np.ascontiguousarray(y[sl].reshape(-1, 1))
+        dxb = np.empty_like(xb)
+        nn = hx.n_nodes
+        fm._hx_col(xb, dxb, 0, 0, ma, ta, mb, tb, pa, pb, hx.fluid_a._pack, hx.fluid_b._pack, nn,
+                   hx._re_per_mdot_mu, hx._area_over_d, hx._wall_capacity_J_K, hx._volume_a_node_m3,
+                   hx._volume_b_node_m3, *[np.empty(nn) for _ in range(6)])
+        np.testing.assert_allclose(dy[sl], dxb[:, 0], rtol=1e-9, err_msg=b.key)
+
+
+def test_flight_condition_kernel_by_hand(climbing_aircraft):
+    """time_vector: hot-day density and dynamic pressure, flight-path angle and the airspeed rate
+    with the change of sound speed along the climb (chain rule)."""
+    from ttt_cli.core.atmosphere import atmosphere
+    from ttt_cli.core.fastrhs import _T_ACC, _T_M, _T_P0, _T_Q, _T_QAIR, _T_QFUEL, _T_QPAO, _T_SING, _T_T0
+    m = climbing_aircraft
+    m.rhs(0.0, m.initial_state().astype(float))
+    for t in (60.0, 450.0):
+        tv = m._fused._time_vector(t)
+        h = (5000.0 + 20000.0 * t / 600.0) * FT
+        dh = 20000.0 * FT / 600.0
+        mach, dmach = 0.70 + 0.25 * t / 600.0, 0.25 / 600.0
+        std = atmosphere(h)
+        t0 = std.temperature_K + 12.0
+        rho = std.pressure_Pa / (R76 * t0)
+        a = math.sqrt(1.4 * R76 * t0)
+        dadh = a / (2 * t0) * -6.5e-3 * (R_EARTH / (R_EARTH + h)) ** 2
+        assert tv[_T_T0] == pytest.approx(t0, rel=1e-12) and tv[_T_P0] == pytest.approx(std.pressure_Pa, rel=1e-12)
+        assert tv[_T_M] == pytest.approx(mach, rel=1e-12)
+        assert tv[_T_Q] == pytest.approx(0.5 * rho * (mach * a) ** 2, rel=1e-9)
+        assert tv[_T_SING] == pytest.approx(dh / (mach * a), rel=1e-9)
+        assert tv[_T_ACC] == pytest.approx(dmach * a + mach * dadh * dh, rel=1e-5)
+        loads = {"pao": 0.0, "fuel": 0.0, "air": 0.0}
+        for _name, _group, sink, lx, ly in m.heat_loads.loads:
+            loads[sink] += float(np.interp(t, lx, ly))
+        assert (tv[_T_QPAO], tv[_T_QFUEL], tv[_T_QAIR]) == pytest.approx((loads["pao"], loads["fuel"], loads["air"]))
+
+
+# ------------------------------------------------------------------------------------ 1976 atmosphere
+# U.S. Standard Atmosphere 1976, geometric-altitude table, points inside the layers: z m, T K, p Pa
+INSIDE_LAYERS_1976 = [(5000.0, 255.676, 5.4048e4), (25000.0, 221.552, 2.5492e3), (40000.0, 250.350, 2.8714e2),
+                      (60000.0, 247.021, 2.1958e1)]
+
+
+@pytest.mark.parametrize("z, temp, p", INSIDE_LAYERS_1976)
+def test_atmosphere_kernel_inside_the_layers_against_the_1976_table(z, temp, p):
+    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
+    t_k, p_k = std_atmosphere_scalar(z, LAYERS)
+    assert t_k == pytest.approx(temp, abs=0.01)
+    assert p_k == pytest.approx(p, rel=2e-4)
+
+
+def test_atmosphere_kernel_is_hydrostatic_and_uses_geopotential_height():
+    """dp/dz = -rho g(z) with g = g0 (r/(r+z))^2, and T falls 6.5 K per geopotential km."""
+    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
+    for z in (3000.0, 15000.0, 28000.0, 45000.0, 65000.0):
+        (t_dn, p_dn), (t_k, p_k), (t_up, p_up) = (std_atmosphere_scalar(z + dz, LAYERS) for dz in (-1.0, 0.0, 1.0))
+        g = 9.80665 * (R_EARTH / (R_EARTH + z)) ** 2
+        assert (p_up - p_dn) / 2.0 == pytest.approx(-p_k / (R76 * t_k) * g, rel=1e-5)
+    z = 8000.0
+    dtdz = (std_atmosphere_scalar(z + 1.0, LAYERS)[0] - std_atmosphere_scalar(z - 1.0, LAYERS)[0]) / 2.0
+    assert dtdz == pytest.approx(-6.5e-3 * (R_EARTH / (R_EARTH + z)) ** 2, rel=1e-6)
+
+
+# ------------------------------------------------------------------------------------ mission schedule
+def test_pchip_kernel_through_the_waypoints_with_harmonic_mean_slopes():
+    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
+    x = np.array([0.0, 100.0, 200.0, 300.0])
+    y = np.array([1000.0, 3000.0, 4000.0, 4000.0])
+    c = pchip_coefficients(x, y)
+    for xi, yi in zip(x, y):
+        assert pchip_scalar(x, c, xi)[0] == pytest.approx(yi, rel=1e-12)
+    # interior slope: Fritsch-Carlson harmonic mean 2 m0 m1 / (m0 + m1) on equal spacing; level next to flat
+    assert pchip_scalar(x, c, 100.0)[1] == pytest.approx(2 * 20.0 * 10.0 / 30.0, rel=1e-12)
+    assert pchip_scalar(x, c, 200.0)[1] == 0.0
+    # inside a segment the slope is the derivative of the value (and the level segment stays level)
+    for t in (37.0, 150.0, 250.0, 299.0):
+        fd = (pchip_scalar(x, c, t + 1e-3)[0] - pchip_scalar(x, c, t - 1e-3)[0]) / 2e-3
+        assert pchip_scalar(x, c, t)[1] == pytest.approx(fd, rel=1e-6, abs=1e-9)
+    assert pchip_scalar(x, c, 250.0)[0] == 4000.0
+    # held outside the schedule: last value, zero rate
+    assert pchip_scalar(x, c, -50.0) == (1000.0, 0.0)
+    assert pchip_scalar(x, c, 350.0)[0] == pytest.approx(4000.0) and pchip_scalar(x, c, 350.0)[1] == 0.0
+    # two waypoints: a straight line
+    c2 = pchip_coefficients(np.array([0.0, 10.0]), np.array([2.0, 7.0]))
+    assert pchip_scalar(np.array([0.0, 10.0]), c2, 4.0) == pytest.approx((4.0, 0.5))
+
+
+def test_pchip_kernel_holds_the_rate_at_zero_after_a_climb():
+    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
+    x = np.array([0.0, 60.0])
+    c = pchip_coefficients(x, np.array([0.0, 600.0]))
+    assert pchip_scalar(x, c, 30.0)[1] == pytest.approx(10.0)
+    assert pchip_scalar(x, c, 61.0)[1] == 0.0 and pchip_scalar(x, c, -1.0)[1] == 0.0
+
+
+# ------------------------------------------------------------------------------------ vehicle forces
+def test_vehicle_forces_of_a_climbing_acceleration_by_hand():
+    from ttt_cli.core.mission import FlightCondition
+    from ttt_cli.core.vehicle import vehicle_forces
+    mass, s, cd0, k, mdd, slope = 60000.0, 180.0, 0.018, 0.057, 0.82, 0.5
+    rho, v, mach, climb, acc = 0.5, 270.0, 0.9, 40.0, 0.3
+    cond = FlightCondition(8000.0, mach, v, climb, acc, 236.0, 35000.0, rho)
+    lift, drag, demand = vehicle_forces(mass, cond, s, cd0, k, mdd, slope)
+    w = mass * 9.80665
+    q = 0.5 * rho * v * v
+    sin_g = climb / v
+    cl = w * math.sqrt(1 - sin_g ** 2) / (q * s)
+    d = q * s * (cd0 + k * cl * cl + slope * (mach - mdd) ** 2)
+    assert lift == pytest.approx(w * math.sqrt(1 - sin_g ** 2), rel=1e-12)
+    assert drag == pytest.approx(d, rel=1e-12)
+    assert demand == pytest.approx(d + w * sin_g + mass * acc, rel=1e-12)
