@@ -32,7 +32,7 @@ such a test notices is not pinned by physics. ``--with-twins`` runs them too.
 
 Usage (from the repository root, with the project's venv active)::
 
-    python tools/mutation_check.py                 # the whole list (~15 min on 2 cores)
+    python tools/mutation_check.py                 # the whole list (~12 min on 2 cores)
     python tools/mutation_check.py --list          # ids, files and descriptions
     python tools/mutation_check.py --only hx-wall-sign --only nu-db-exp
     python tools/mutation_check.py --tests "tests/test_heat_exchanger.py" --only hx-wall-sign
@@ -202,6 +202,8 @@ def check_one(m: Mutation, pristine: Path, work: Path, tests: list[str], deselec
     cache = work / m.id / "numba"
     shutil.copytree(pristine, tree, symlinks=True)
     try:
+        if not any(t.split("::")[0].endswith(".py") or Path(t).name == "tests" for t in tests):
+            return Outcome(m, "error", 0.0, "none of its test files exists at HEAD")
         err = apply_mutation(tree, m)
         if err:
             return Outcome(m, "error", 0.0, err)
@@ -301,7 +303,9 @@ def main(argv: list[str] | None = None) -> int:
 
     def tests_for(m: Mutation) -> list[str]:
         wanted = default_tests if (args.tests or not m.tests) else m.tests
-        return [t for t in wanted if t.startswith("-") or (pristine / t.split("::")[0]).exists()]
+        # test files that HEAD no longer has are dropped (the list outlives them); options stay
+        return [t for t in wanted
+                if not t.split("::")[0].endswith(".py") or (pristine / t.split("::")[0]).exists()]
 
     work = Path(tempfile.mkdtemp(prefix="ttt-mutation-"))
     pristine = work / "_head"
@@ -316,6 +320,9 @@ def main(argv: list[str] | None = None) -> int:
         if not args.no_baseline:
             selections = sorted({tuple(tests_for(m)) for m in muts}, key=len, reverse=True)
             union = sorted({t for s in selections for t in s})
+            if not union:
+                print("no test file of the list exists at HEAD")
+                return 2
             cmd = pytest_command(union, deselect, extra)
             rc, out, secs = run_pytest(pristine, work / "_baseline_numba", cmd, timeout * 2)
             if rc != 0:
