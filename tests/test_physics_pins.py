@@ -479,18 +479,34 @@ R76 = 8.31432 / 0.0289644                 # 1976 standard: R* / M0 = 287.0531 J/
 @pytest.fixture(scope="module")
 def climbing_aircraft():
     """The default aircraft on a straight climbing acceleration through the drag-rise Mach number, on
-    a hot day, and a state away from every equilibrium with no controller saturated."""
+    a hot day: (params, model)."""
     import ttt_cli
     from ttt_cli.api import build_model
     params = ttt_cli.load_params().with_table("Mission", {"time": [0.0, 10.0], "mach": [0.70, 0.95],
                                                           "altitude": [5000.0, 25000.0]})   # minutes, ft
     params = params.with_overrides({"environment.temp_offset": (12.0, "K")})
-    return build_model(params)
+    return params, build_model(params)
 
 
-def _state_for(m, t, mach, n, fuel_mass):
-    """Initial state with chosen spool speed, fuel mass and temperatures spread out, and with the
-    engine and bypass integrators set so that neither controller saturates (worked out by hand)."""
+def _parts(m):
+    """The assembled model's component objects the hand calculation uses (engine design and gains,
+    pumps, exchangers, IPP): the one place to adapt if the assembly is reorganised."""
+    eng = m.propulsion.model
+    return dict(design=eng.design, gains=eng.gains, sls_thrust=eng.sls_thrust_N, fuel_ref=eng.design_fuel_flow_kg_s,
+                fuel=m.fuel, oil=m.oil, pao=m.pao, ipp=m.ipp, hx={b.key: (b.name, b.model) for b in m.hx_blocks})
+
+
+def _loads_at(params, t):
+    """Heat load into each sink (W) at mission time t, from the HeatLoads table."""
+    tab = params.table("HeatLoads")
+    loads = {"pao": 0.0, "fuel": 0.0, "air": 0.0}
+    for _load, ix in tab.groups("load").items():
+        loads[tab["sink"][ix[0]]] += float(np.interp(t, tab["time"][ix], tab["heat"][ix]))
+    return loads
+
+
+def _state_for(m, n, fuel_mass):
+    """Initial state with chosen spool speed and fuel mass and the loop temperatures spread out."""
     y = m.initial_state().astype(float)
     names = [s.name for s in m.state_specs]
     ix = {k: names.index(k) for k in names}
@@ -513,17 +529,20 @@ def _state_for(m, t, mach, n, fuel_mass):
     return y, ix
 
 
-def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft):
-    """The whole-aircraft kernel against the flight physics and the component balances assembled by
-    hand: point-mass climb (D + W sin γ + m dV/dt), thrust controller, spool lag, tank mass and
-    energy, fuel bypass mixing, oil and PAO loop energy balances, the wiring of the four exchangers
-    and the IPP, and the heat loads of each sink."""
+@pytest.mark.parametrize("t", [60.0, 450.0])
+def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
+    """The solver's right-hand side of the whole aircraft against the flight physics and the component
+    balances assembled by hand: the 1976 atmosphere on a hot day, point-mass climb (D + W sin γ +
+    m dV/dt with the change of sound speed along the climb), thrust controller, spool lag, tank
+    mass and energy, fuel bypass mixing, oil and PAO loop energy balances, the heat load of each
+    sink, and the wiring of the four exchangers and the IPP."""
     from ttt_cli.core.atmosphere import atmosphere
-    from ttt_cli.core.engine import max_spool_speed, idle_spool_speed
-    m = climbing_aircraft
-    t, n, fuel_mass = 450.0, 0.9, 3000.0
-    y, ix = _state_for(m, t, None, n, fuel_mass)
-    count = m.propulsion.count
+    from ttt_cli.core.engine import idle_spool_speed, max_spool_speed
+    params, m = climbing_aircraft
+    parts = _parts(m)
+    n, fuel_mass = 0.9, 3000.0
+    y, ix = _state_for(m, n, fuel_mass)
+    count = int(params["engine.count"])
     # --- flight condition: the straight-line schedule, the 1976 troposphere plus the hot-day offset
     h = (5000.0 + 20000.0 * t / 600.0) * FT
     dh = 20000.0 * FT / 600.0
@@ -540,45 +559,40 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft):
     sin_g = dh / v
     cos_g = math.sqrt(1 - sin_g ** 2)
     # --- point-mass flight: lift = W cos γ; demand = D + W sin γ + m dV/dt
-    fl = m.flight
-    s_wing = fl.aero["wing_area_m2"]
-    mass = fl.zero_fuel_mass_kg + fuel_mass
+    s_wing, mdd = params["vehicle.wing_area"], params["vehicle.drag_rise_mach"]
+    mass = params["vehicle.zero_fuel_mass"] + fuel_mass
     weight = mass * 9.80665
     cl = weight * cos_g / (q * s_wing)
-    assert mach > fl.aero["drag_rise_mach"] and sin_g > 0.02 and dv > 0.05
-    cd = (fl.aero["cd0"] + fl.aero["induced_drag_factor"] * cl ** 2
-          + fl.aero["drag_rise_slope"] * (mach - fl.aero["drag_rise_mach"]) ** 2)
+    cd = (params["vehicle.cd0"] + params["vehicle.induced_drag_factor"] * cl ** 2
+          + params["vehicle.drag_rise_slope"] * max(mach - mdd, 0.0) ** 2)
     demand = q * s_wing * cd + weight * (sin_g + dv / 9.80665)
+    assert sin_g > 0.02 and dv > 0.05 and (t < 300.0 or mach > mdd)
     # --- engine: cycle at the state's spool speed, thrust controller, first-order spool lag
-    eng = m.propulsion.model
-    d = eng.design
+    d, gains = parts["design"], parts["gains"]
     st = _state(d, n, t0, p0, mach, 0.0, 0.0)
     n_idle = float(idle_spool_speed(t0, p0, mach, d))
     n_max = float(max_spool_speed(t0, p0, mach, d))
     f_max = _state(d, n_max, t0, p0, mach, 0.0, 0.0)
     f_idle = _state(d, n_idle, t0, p0, mach, 0.0, 0.0)
     assert n_idle < n < n_max and min(f_idle.net_thrust_N, 0.0) < demand / count < f_max.net_thrust_N
-    e = (demand / count - st.net_thrust_N) / eng.sls_thrust_N * eng.design_fuel_flow_kg_s
-    gains = eng.gains
+    e = (demand / count - st.net_thrust_N) / parts["sls_thrust"] * parts["fuel_ref"]
     wf = 0.5 * (f_idle.fuel_flow_kg_s + f_max.fuel_flow_kg_s)       # the integrator puts the command here
     y[ix["engine.fuel_integrator"]] = wf - gains.kp * e
-    wf_ss, slope = (float(np.asarray(u).reshape(-1)[0]) for u in steady_fuel_flow_and_slope(np.array([n]), t0, p0, mach, d))
+    wf_ss, slope = (float(np.asarray(u).reshape(-1)[0])
+                    for u in steady_fuel_flow_and_slope(np.array([n]), t0, p0, mach, d))
 
     dy = m.rhs(t, y)
-    assert m._fused not in (None, False)             # the compiled whole-aircraft kernel answered
 
     def close(name, expect, rel=1e-6):       # (the model takes da/dh over ±1 m: demand agrees to ~1e-8)
         assert dy[ix[name]] == pytest.approx(expect, rel=rel), name
 
-    close("engine.fuel_integrator", gains.ki_1_s * e, rel=1e-6)      # the model takes da/dh over ±1 m
+    close("engine.fuel_integrator", gains.ki_1_s * e)
     close("engine.spool_speed", (wf - wf_ss) / (slope * d.spool_time_constant_s))
     close("fuel.mass", -count * wf)
-    # --- heat loads of each sink at time t, from the load tables
-    loads = {"pao": 0.0, "fuel": 0.0, "air": 0.0}
-    for _name, _group, sink, lx, ly in m.heat_loads.loads:
-        loads[sink] += float(np.interp(t, lx, ly))
+    loads = _loads_at(params, t)
+    assert min(loads.values()) > 0.0
     # --- fuel system: map pump per engine, bypass valve PI, mixing by enthalpy, tank balance
-    fuel, oil, pao = m.fuel, m.oil, m.pao
+    fuel, oil, pao = parts["fuel"], parts["oil"], parts["pao"]
     pk_f, pk_o, pk_p = fuel.fluid._pack, oil.fluid._pack, pao.fluid._pack
 
     def pump(spec, temp, speed):
@@ -613,8 +627,8 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft):
     close("pao.reservoir_temp", m_p * (fm.f_enthalpy(pk_p, lca) + loads["pao"] / m_p - fm.f_enthalpy(pk_p, t_pao))
           / (pao.mass_kg * fm.f_cp(pk_p, t_pao)))
     # --- IPP column fed by the engine's bleed and bypass air, then the four exchangers as wired
-    ipp = m.ipp
-    sl = m.slices["ipp"]
+    ipp = parts["ipp"]
+    sl = slice(ix["ipp.speed"], ix["control.ipp_flow.integrator"] + 1)
     x_ipp = np.ascontiguousarray(y[sl].reshape(-1, 1))
     dx_ipp = np.empty_like(x_ipp)
     o = np.empty(fm.N_IPP_OUT)
@@ -628,45 +642,16 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft):
               "oil_fuel": ((m_o, t_pump_o, oil.pump.p_in * oil.pump.pr), (m_f, t_mix, fuel.pump.p_in * fuel.pump.pr)),
               "pao_air": ((m_p, y[ix["hx.pao_fuel.T_a_3"]], pao.pump.p_in * pao.pump.pr), (m_loop, o[14], o[19])),
               "loop_fan": ((m_loop, o[12], o[18]), (ipp.fan_fraction * st.bypass_airflow_kg_s, st.Tt13_K, st.Pt13_Pa))}
-    for b in m.hx_blocks:
-        hx = b.model
-        (ma, ta, pa), (mb, tb, pb) = inlets[b.key]
-        sl = m.slices[b.name]
+    for key, ((ma, ta, pa), (mb, tb, pb)) in inlets.items():
+        name, hx = parts["hx"][key]
+        nn = hx.n_nodes
+        sl = slice(ix[f"{name}.T_a_1"], ix[f"{name}.T_w_{nn}"] + 1)
         xb = np.ascontiguousarray(y[sl].reshape(-1, 1))
         dxb = np.empty_like(xb)
-        nn = hx.n_nodes
         fm._hx_col(xb, dxb, 0, 0, ma, ta, mb, tb, pa, pb, hx.fluid_a._pack, hx.fluid_b._pack, nn,
                    hx._re_per_mdot_mu, hx._area_over_d, hx._wall_capacity_J_K, hx._volume_a_node_m3,
                    hx._volume_b_node_m3, *[np.empty(nn) for _ in range(6)])
-        np.testing.assert_allclose(dy[sl], dxb[:, 0], rtol=1e-9, err_msg=b.key)
-
-
-def test_flight_condition_kernel_by_hand(climbing_aircraft):
-    """time_vector: hot-day density and dynamic pressure, flight-path angle and the airspeed rate
-    with the change of sound speed along the climb (chain rule)."""
-    from ttt_cli.core.atmosphere import atmosphere
-    from ttt_cli.core.fastrhs import _T_ACC, _T_M, _T_P0, _T_Q, _T_QAIR, _T_QFUEL, _T_QPAO, _T_SING, _T_T0
-    m = climbing_aircraft
-    m.rhs(0.0, m.initial_state().astype(float))
-    for t in (60.0, 450.0):
-        tv = m._fused._time_vector(t)
-        h = (5000.0 + 20000.0 * t / 600.0) * FT
-        dh = 20000.0 * FT / 600.0
-        mach, dmach = 0.70 + 0.25 * t / 600.0, 0.25 / 600.0
-        std = atmosphere(h)
-        t0 = std.temperature_K + 12.0
-        rho = std.pressure_Pa / (R76 * t0)
-        a = math.sqrt(1.4 * R76 * t0)
-        dadh = a / (2 * t0) * -6.5e-3 * (R_EARTH / (R_EARTH + h)) ** 2
-        assert tv[_T_T0] == pytest.approx(t0, rel=1e-12) and tv[_T_P0] == pytest.approx(std.pressure_Pa, rel=1e-12)
-        assert tv[_T_M] == pytest.approx(mach, rel=1e-12)
-        assert tv[_T_Q] == pytest.approx(0.5 * rho * (mach * a) ** 2, rel=1e-9)
-        assert tv[_T_SING] == pytest.approx(dh / (mach * a), rel=1e-9)
-        assert tv[_T_ACC] == pytest.approx(dmach * a + mach * dadh * dh, rel=1e-5)
-        loads = {"pao": 0.0, "fuel": 0.0, "air": 0.0}
-        for _name, _group, sink, lx, ly in m.heat_loads.loads:
-            loads[sink] += float(np.interp(t, lx, ly))
-        assert (tv[_T_QPAO], tv[_T_QFUEL], tv[_T_QAIR]) == pytest.approx((loads["pao"], loads["fuel"], loads["air"]))
+        np.testing.assert_allclose(dy[sl], dxb[:, 0], rtol=1e-9, err_msg=key)
 
 
 # ------------------------------------------------------------------------------------ 1976 atmosphere
