@@ -29,6 +29,87 @@ def one(v):
     return np.array([float(v)])
 
 
+FT = 0.3048
+R_EARTH = 6356766.0                       # 1976 standard: effective Earth radius (m)
+R76 = 8.31432 / 0.0289644                 # 1976 standard: R* / M0 = 287.0531 J/(kg K)
+
+
+# ------------------------------------------------------------------------------------ 1976 atmosphere
+# U.S. Standard Atmosphere 1976, geometric-altitude table, points inside the layers: z m, T K, p Pa
+INSIDE_LAYERS_1976 = [(5000.0, 255.676, 5.4048e4), (25000.0, 221.552, 2.5492e3), (40000.0, 250.350, 2.8714e2),
+                      (60000.0, 247.021, 2.1958e1)]
+
+
+@pytest.mark.parametrize("z, temp, p", INSIDE_LAYERS_1976)
+def test_atmosphere_kernel_inside_the_layers_against_the_1976_table(z, temp, p):
+    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
+    t_k, p_k = std_atmosphere_scalar(z, LAYERS)
+    assert t_k == pytest.approx(temp, abs=0.01)
+    assert p_k == pytest.approx(p, rel=2e-4)
+
+
+def test_atmosphere_kernel_is_hydrostatic_and_uses_geopotential_height():
+    """dp/dz = -rho g(z) with g = g0 (r/(r+z))^2, and T falls 6.5 K per geopotential km."""
+    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
+    for z in (3000.0, 15000.0, 28000.0, 45000.0, 65000.0):
+        (t_dn, p_dn), (t_k, p_k), (t_up, p_up) = (std_atmosphere_scalar(z + dz, LAYERS) for dz in (-1.0, 0.0, 1.0))
+        g = 9.80665 * (R_EARTH / (R_EARTH + z)) ** 2
+        assert (p_up - p_dn) / 2.0 == pytest.approx(-p_k / (R76 * t_k) * g, rel=1e-5)
+    z = 8000.0
+    dtdz = (std_atmosphere_scalar(z + 1.0, LAYERS)[0] - std_atmosphere_scalar(z - 1.0, LAYERS)[0]) / 2.0
+    assert dtdz == pytest.approx(-6.5e-3 * (R_EARTH / (R_EARTH + z)) ** 2, rel=1e-6)
+
+
+# ------------------------------------------------------------------------------------ mission schedule
+def test_pchip_kernel_through_the_waypoints_with_harmonic_mean_slopes():
+    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
+    x = np.array([0.0, 100.0, 200.0, 300.0])
+    y = np.array([1000.0, 3000.0, 4000.0, 4000.0])
+    c = pchip_coefficients(x, y)
+    for xi, yi in zip(x, y):
+        assert pchip_scalar(x, c, xi)[0] == pytest.approx(yi, rel=1e-12)
+    # interior slope: Fritsch-Carlson harmonic mean 2 m0 m1 / (m0 + m1) on equal spacing; level next to flat
+    assert pchip_scalar(x, c, 100.0)[1] == pytest.approx(2 * 20.0 * 10.0 / 30.0, rel=1e-12)
+    assert pchip_scalar(x, c, 200.0)[1] == 0.0
+    # inside a segment the slope is the derivative of the value (and the level segment stays level)
+    for t in (37.0, 150.0, 250.0, 299.0):
+        fd = (pchip_scalar(x, c, t + 1e-3)[0] - pchip_scalar(x, c, t - 1e-3)[0]) / 2e-3
+        assert pchip_scalar(x, c, t)[1] == pytest.approx(fd, rel=1e-6, abs=1e-9)
+    assert pchip_scalar(x, c, 250.0)[0] == 4000.0
+    # held outside the schedule: last value, zero rate
+    assert pchip_scalar(x, c, -50.0) == (1000.0, 0.0)
+    assert pchip_scalar(x, c, 350.0)[0] == pytest.approx(4000.0) and pchip_scalar(x, c, 350.0)[1] == 0.0
+    # two waypoints: a straight line
+    c2 = pchip_coefficients(np.array([0.0, 10.0]), np.array([2.0, 7.0]))
+    assert pchip_scalar(np.array([0.0, 10.0]), c2, 4.0) == pytest.approx((4.0, 0.5))
+
+
+def test_pchip_kernel_holds_the_rate_at_zero_after_a_climb():
+    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
+    x = np.array([0.0, 60.0])
+    c = pchip_coefficients(x, np.array([0.0, 600.0]))
+    assert pchip_scalar(x, c, 30.0)[1] == pytest.approx(10.0)
+    assert pchip_scalar(x, c, 61.0)[1] == 0.0 and pchip_scalar(x, c, -1.0)[1] == 0.0
+
+
+# ------------------------------------------------------------------------------------ vehicle forces
+def test_vehicle_forces_of_a_climbing_acceleration_by_hand():
+    from ttt_cli.core.mission import FlightCondition
+    from ttt_cli.core.vehicle import vehicle_forces
+    mass, s, cd0, k, mdd, slope = 60000.0, 180.0, 0.018, 0.057, 0.82, 0.5
+    rho, v, mach, climb, acc = 0.5, 270.0, 0.9, 40.0, 0.3
+    cond = FlightCondition(8000.0, mach, v, climb, acc, 236.0, 35000.0, rho)
+    lift, drag, demand = vehicle_forces(mass, cond, s, cd0, k, mdd, slope)
+    w = mass * 9.80665
+    q = 0.5 * rho * v * v
+    sin_g = climb / v
+    cl = w * math.sqrt(1 - sin_g ** 2) / (q * s)
+    d = q * s * (cd0 + k * cl * cl + slope * (mach - mdd) ** 2)
+    assert lift == pytest.approx(w * math.sqrt(1 - sin_g ** 2), rel=1e-12)
+    assert drag == pytest.approx(d, rel=1e-12)
+    assert demand == pytest.approx(d + w * sin_g + mass * acc, rel=1e-12)
+
+
 # ------------------------------------------------------------------------------------ fluids
 # Incropera & DeWitt, Table A.4, air at 1 atm: T K, cp J/(kg K), mu 1e-7 Pa s, k 1e-3 W/(m K)
 INCROPERA_AIR = [(300.0, 1007.0, 184.6, 26.3), (400.0, 1014.0, 230.1, 33.8), (500.0, 1030.0, 270.1, 40.7),
@@ -271,8 +352,8 @@ def test_cycle_inlet_compression_and_spool_energy_balances(design, pt):
     w_burn = s.core_airflow_kg_s - bleed
     f = s.fuel_flow_kg_s / w_burn
     assert f == pytest.approx(s.fuel_air_ratio, rel=1e-12)
-    assert (1 + f) * cpt * s.Tt4_K == pytest.approx(cp * s.Tt3_K + d.burner_efficiency * d.fuel_lower_heating_value_J_kg * f,
-                                                    rel=1e-10)
+    heat_release = d.burner_efficiency * d.fuel_lower_heating_value_J_kg * f
+    assert (1 + f) * cpt * s.Tt4_K == pytest.approx(cp * s.Tt3_K + heat_release, rel=1e-10)
     # HP spool: turbine work = HPC work + shaft offtake; LP spool: turbine work = fan work on all air
     w4 = w_burn + s.fuel_flow_kg_s
     w2 = s.core_airflow_kg_s + s.bypass_airflow_kg_s
@@ -422,7 +503,8 @@ def test_ipp_kernel_balances_by_hand():
                              0.02, 0.03, 0.04, 0.1, 80.0, 5e4, 2000.0, 6000.0, 0.05)
     pm = np.array([set_k, kpt, kit, wmin, wmax, kps, kis, fmax, kpf, kif, varea, earea, v1, v2, vhi, vlo, fanf,
                    cab_ua, cab_c, loss, wdes, inertia, cp])
-    w, p1, p2, p_hi, p_lo, t_lo, t_cab, i_t, i_s, i_f = 5000.0, 3.0e5, 1.3e5, 3.2e5, 1.1e5, 295.0, 300.0, 4800.0, 0.2, 0.9
+    w, p1, p2, p_hi, p_lo, t_lo, t_cab = 5000.0, 3.0e5, 1.3e5, 3.2e5, 1.1e5, 295.0, 300.0
+    i_t, i_s, i_f = 4800.0, 0.2, 0.9
     x = np.array([[w, p1, p2, p_hi, p_lo, t_lo, t_cab, i_t, i_s, i_f]]).T
     p0, t3, p3, lca, t_h, bypass, load, t_ret = 4e4, 650.0, 9e5, 291.0, 380.0, 30.0, 3000.0, 310.0
     wc_pt, eta_pt, wc_c, eta_c, wc_t, eta_t = 0.25, 0.8, 0.9, 0.75, 0.95, 0.82
@@ -471,9 +553,6 @@ def test_ipp_kernel_balances_by_hand():
 
 
 # ------------------------------------------------------------------------------------ the assembled aircraft
-FT = 0.3048
-R_EARTH = 6356766.0                       # 1976 standard: effective Earth radius (m)
-R76 = 8.31432 / 0.0289644                 # 1976 standard: R* / M0 = 287.0531 J/(kg K)
 
 
 @pytest.fixture(scope="module")
@@ -606,7 +685,8 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
     assert 0.0 < valve < 1.0
     close("control.ftms_bypass.integrator", d_valve)
     m_hx = (1.0 - valve) * m_total                       # valve open = fuel bypasses the PAO/fuel exchanger
-    h_mix = (m_hx * fm.f_enthalpy(pk_f, y[ix["hx.pao_fuel.T_b_1"]]) + (m_total - m_hx) * fm.f_enthalpy(pk_f, t_pump)) / m_total
+    h_mix = (m_hx * fm.f_enthalpy(pk_f, y[ix["hx.pao_fuel.T_b_1"]])
+             + (m_total - m_hx) * fm.f_enthalpy(pk_f, t_pump)) / m_total
     t_mix = fm.f_temp_from_enthalpy(pk_f, h_mix, t_pump)
     recirc = m_total - count * wf
     assert recirc > 0.0
@@ -652,79 +732,3 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
                    hx._re_per_mdot_mu, hx._area_over_d, hx._wall_capacity_J_K, hx._volume_a_node_m3,
                    hx._volume_b_node_m3, *[np.empty(nn) for _ in range(6)])
         np.testing.assert_allclose(dy[sl], dxb[:, 0], rtol=1e-9, err_msg=key)
-
-
-# ------------------------------------------------------------------------------------ 1976 atmosphere
-# U.S. Standard Atmosphere 1976, geometric-altitude table, points inside the layers: z m, T K, p Pa
-INSIDE_LAYERS_1976 = [(5000.0, 255.676, 5.4048e4), (25000.0, 221.552, 2.5492e3), (40000.0, 250.350, 2.8714e2),
-                      (60000.0, 247.021, 2.1958e1)]
-
-
-@pytest.mark.parametrize("z, temp, p", INSIDE_LAYERS_1976)
-def test_atmosphere_kernel_inside_the_layers_against_the_1976_table(z, temp, p):
-    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
-    t_k, p_k = std_atmosphere_scalar(z, LAYERS)
-    assert t_k == pytest.approx(temp, abs=0.01)
-    assert p_k == pytest.approx(p, rel=2e-4)
-
-
-def test_atmosphere_kernel_is_hydrostatic_and_uses_geopotential_height():
-    """dp/dz = -rho g(z) with g = g0 (r/(r+z))^2, and T falls 6.5 K per geopotential km."""
-    from ttt_cli.core.atmosphere import LAYERS, std_atmosphere_scalar
-    for z in (3000.0, 15000.0, 28000.0, 45000.0, 65000.0):
-        (t_dn, p_dn), (t_k, p_k), (t_up, p_up) = (std_atmosphere_scalar(z + dz, LAYERS) for dz in (-1.0, 0.0, 1.0))
-        g = 9.80665 * (R_EARTH / (R_EARTH + z)) ** 2
-        assert (p_up - p_dn) / 2.0 == pytest.approx(-p_k / (R76 * t_k) * g, rel=1e-5)
-    z = 8000.0
-    dtdz = (std_atmosphere_scalar(z + 1.0, LAYERS)[0] - std_atmosphere_scalar(z - 1.0, LAYERS)[0]) / 2.0
-    assert dtdz == pytest.approx(-6.5e-3 * (R_EARTH / (R_EARTH + z)) ** 2, rel=1e-6)
-
-
-# ------------------------------------------------------------------------------------ mission schedule
-def test_pchip_kernel_through_the_waypoints_with_harmonic_mean_slopes():
-    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
-    x = np.array([0.0, 100.0, 200.0, 300.0])
-    y = np.array([1000.0, 3000.0, 4000.0, 4000.0])
-    c = pchip_coefficients(x, y)
-    for xi, yi in zip(x, y):
-        assert pchip_scalar(x, c, xi)[0] == pytest.approx(yi, rel=1e-12)
-    # interior slope: Fritsch-Carlson harmonic mean 2 m0 m1 / (m0 + m1) on equal spacing; level next to flat
-    assert pchip_scalar(x, c, 100.0)[1] == pytest.approx(2 * 20.0 * 10.0 / 30.0, rel=1e-12)
-    assert pchip_scalar(x, c, 200.0)[1] == 0.0
-    # inside a segment the slope is the derivative of the value (and the level segment stays level)
-    for t in (37.0, 150.0, 250.0, 299.0):
-        fd = (pchip_scalar(x, c, t + 1e-3)[0] - pchip_scalar(x, c, t - 1e-3)[0]) / 2e-3
-        assert pchip_scalar(x, c, t)[1] == pytest.approx(fd, rel=1e-6, abs=1e-9)
-    assert pchip_scalar(x, c, 250.0)[0] == 4000.0
-    # held outside the schedule: last value, zero rate
-    assert pchip_scalar(x, c, -50.0) == (1000.0, 0.0)
-    assert pchip_scalar(x, c, 350.0)[0] == pytest.approx(4000.0) and pchip_scalar(x, c, 350.0)[1] == 0.0
-    # two waypoints: a straight line
-    c2 = pchip_coefficients(np.array([0.0, 10.0]), np.array([2.0, 7.0]))
-    assert pchip_scalar(np.array([0.0, 10.0]), c2, 4.0) == pytest.approx((4.0, 0.5))
-
-
-def test_pchip_kernel_holds_the_rate_at_zero_after_a_climb():
-    from ttt_cli.core.mission import pchip_coefficients, pchip_scalar
-    x = np.array([0.0, 60.0])
-    c = pchip_coefficients(x, np.array([0.0, 600.0]))
-    assert pchip_scalar(x, c, 30.0)[1] == pytest.approx(10.0)
-    assert pchip_scalar(x, c, 61.0)[1] == 0.0 and pchip_scalar(x, c, -1.0)[1] == 0.0
-
-
-# ------------------------------------------------------------------------------------ vehicle forces
-def test_vehicle_forces_of_a_climbing_acceleration_by_hand():
-    from ttt_cli.core.mission import FlightCondition
-    from ttt_cli.core.vehicle import vehicle_forces
-    mass, s, cd0, k, mdd, slope = 60000.0, 180.0, 0.018, 0.057, 0.82, 0.5
-    rho, v, mach, climb, acc = 0.5, 270.0, 0.9, 40.0, 0.3
-    cond = FlightCondition(8000.0, mach, v, climb, acc, 236.0, 35000.0, rho)
-    lift, drag, demand = vehicle_forces(mass, cond, s, cd0, k, mdd, slope)
-    w = mass * 9.80665
-    q = 0.5 * rho * v * v
-    sin_g = climb / v
-    cl = w * math.sqrt(1 - sin_g ** 2) / (q * s)
-    d = q * s * (cd0 + k * cl * cl + slope * (mach - mdd) ** 2)
-    assert lift == pytest.approx(w * math.sqrt(1 - sin_g ** 2), rel=1e-12)
-    assert drag == pytest.approx(d, rel=1e-12)
-    assert demand == pytest.approx(d + w * sin_g + mass * acc, rel=1e-12)
