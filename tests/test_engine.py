@@ -193,21 +193,62 @@ def test_fuel_flow_and_slope_match_cycle_and_central_difference():
     assert np.all(slope > 0.0)
 
 
+def _ideal(mixed):
+    """The design with loss-free components: isentropic turbomachines at every speed, complete
+    combustion, no duct, burner, mixer, shaft or nozzle losses."""
+    return replace(DESIGN, mixed_exhaust=mixed, fan_polytropic_efficiency=1.0, compressor_polytropic_efficiency=1.0,
+                   turbine_polytropic_efficiency=1.0, efficiency_speed_falloff=0.0, burner_efficiency=1.0,
+                   mechanical_efficiency=1.0, burner_pressure_ratio=1.0, inlet_recovery_max=1.0,
+                   mixer_pressure_ratio=1.0, nozzle_velocity_coefficient=1.0)
+
+
 @pytest.mark.parametrize("mixed", [True, False])
-def test_compiled_cycle_equals_its_numpy_reference(mixed):
-    """engine._cycle (compiled kernel) and steady_fuel_flow_and_slope against the numpy references
-    they were written from, over the flight grid and idle-to-max speeds, with bleed and offtake."""
-    design = replace(DESIGN, mixed_exhaust=mixed)
+def test_ideal_engine_is_isentropic_and_obeys_the_first_law(mixed):
+    """With loss-free components every compression and expansion is isentropic, and the whole engine
+    closes its steady-flow energy balance: air in + fuel heat = core and bypass streams out + bleed
+    + shaft offtake (over the flight grid, idle-to-max speeds, with bleed and offtake)."""
+    d = _ideal(mixed)
     n, _ = _speed_sweep(7)
     T, p, M = T0[..., None], P0[..., None], MACH[..., None]
-    w2c = design.design_corrected_airflow_kg_s
-    fast = eng._cycle(n, T, p, M, design, w2c, 0.5, 150e3)
-    ref = eng._cycle_numpy(n, T, p, M, design, w2c, 0.5, 150e3)
-    for name in eng.EngineState._fields:
-        np.testing.assert_allclose(getattr(fast, name), getattr(ref, name), rtol=1e-12, atol=0.0, err_msg=name)
-    for a, b in zip(eng.steady_fuel_flow_and_slope(n, T, p, M, design, bleed_kg_s=0.5),
-                    eng._steady_fuel_flow_and_slope_numpy(n, T, p, M, design, bleed_kg_s=0.5)):
-        np.testing.assert_allclose(a, b, rtol=1e-12, atol=0.0)
+    bleed, power = 0.5, 150e3
+    s = eng.turbofan_state(n, T, p, M, d, bleed_kg_s=bleed, power_offtake_W=power)
+    ex_air = d.gamma_air / (d.gamma_air - 1.0)
+    ex_gas = d.gamma_gas / (d.gamma_gas - 1.0)
+    np.testing.assert_allclose(s.Pt2_Pa, p * (s.Tt2_K / T) ** ex_air, rtol=1e-12)           # ram
+    np.testing.assert_allclose(s.Pt13_Pa / s.Pt2_Pa, (s.Tt13_K / s.Tt2_K) ** ex_air, rtol=1e-12)   # fan
+    np.testing.assert_allclose(s.Pt3_Pa / s.Pt13_Pa, (s.Tt3_K / s.Tt13_K) ** ex_air, rtol=1e-12)   # HPC
+    np.testing.assert_allclose(s.Pt5_Pa / s.Pt3_Pa, (s.Tt5_K / s.Tt4_K) ** ex_gas, rtol=1e-10)     # HPT + LPT
+    cp, cpt = d.cp_air_J_kg_K, d.cp_gas_J_kg_K
+    w_air = s.core_airflow_kg_s + s.bypass_airflow_kg_s
+    w_core_out = s.core_airflow_kg_s - bleed + s.fuel_flow_kg_s
+    energy_in = w_air * cp * s.Tt2_K + s.fuel_flow_kg_s * d.fuel_lower_heating_value_J_kg
+    energy_out = (w_core_out * cpt * s.Tt5_K + s.bypass_airflow_kg_s * cp * s.Tt13_K + bleed * cp * s.Tt3_K
+                  + power)
+    np.testing.assert_allclose(energy_out, energy_in, rtol=1e-12)
+
+
+def test_nozzle_thrust_expanded_choked_and_dead():
+    """Gross thrust against the jet worked out from the exit state: fully expanded, mdot V9 with
+    V9² / 2 = cp Tt (1 - (p0/Pt)^((g-1)/g)); convergent and choked, sonic exit at T9 = 2 Tt/(g+1) and
+    p9 = Pt (2/(g+1))^(g/(g-1)), plus the pressure thrust A9 (p9 - p0) with A9 from continuity."""
+    mdot, tt, g, cp, cv = 40.0, 900.0, 1.33, 1150.0, 0.98
+    r = cp * (g - 1.0) / g
+    npr = np.array([0.8, 1.0, 1.5, 3.0, 6.0])
+    p0 = 50e3
+    expanded = eng.expanded_nozzle_gross_thrust_N(mdot, tt, npr * p0, p0, g, cp, cv)
+    v9 = np.sqrt(2.0 * cp * tt * (1.0 - np.maximum(npr, 1.0) ** (-(g - 1.0) / g)))
+    np.testing.assert_allclose(expanded, mdot * cv * v9, rtol=1e-13)
+    assert expanded[0] == 0.0 and expanded[1] == 0.0                         # NPR <= 1: a dead jet
+    convergent = eng.convergent_nozzle_gross_thrust_N(mdot, tt, npr * p0, p0, g, cp, cv)
+    crit = ((g + 1.0) / 2.0) ** (g / (g - 1.0))                              # 1.85
+    np.testing.assert_allclose(convergent[npr < crit], expanded[npr < crit], rtol=1e-13)
+    t9 = 2.0 * tt / (g + 1.0)
+    a9_speed = np.sqrt(g * r * t9)
+    for k in np.flatnonzero(npr > crit):
+        p9 = npr[k] * p0 / crit
+        area = mdot * r * t9 / (p9 * a9_speed)
+        assert convergent[k] == pytest.approx(cv * mdot * a9_speed + area * (p9 - p0), rel=1e-12)
+        assert convergent[k] < expanded[k]        # an under-expanded jet gives less than the full expansion
 
 
 def test_bearing_station_temperatures():

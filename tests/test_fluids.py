@@ -141,11 +141,36 @@ def test_broadcasting_and_scalar_types(name):
     np.testing.assert_array_equal(props.density_kg_m3, f.density_kg_m3(t, p))
 
 
-def test_horner_matches_polyval():
-    coeffs = (1.3e-9, -2.1e-6, 1.7e-3, 0.4, 1000.0)
-    t = np.linspace(200.0, 1000.0, 7)
-    np.testing.assert_allclose(fluids._horner(coeffs, t), np.polyval(coeffs, t), rtol=1e-13)
-    assert fluids._horner(coeffs, 300.0) == pytest.approx(np.polyval(coeffs, 300.0), rel=1e-13)
+def test_properties_are_the_hand_evaluated_polynomials():
+    """Each property is its polynomial at the clamped temperature, written out term by term here;
+    enthalpy is the exact integral of cp from T_REF_K, continued with the end-point cp outside."""
+    from ttt_cli.core.fluids import T_REF_K
+    rho_c, cp_c, mu_c, k_c = (-1.2e-3, 0.1, 850.0), (3.5, 1100.0), (2e-7, -5e-4, 0.25, -40.0), (-2e-4, 0.2)
+    f = Fluid("poly", "hand-checked", "test", 250.0, 450.0, rho_c, cp_c, mu_c, k_c)
+    t_in = np.array([250.0, 301.5, 377.25, 450.0])
+    rho = rho_c[0] * t_in**2 + rho_c[1] * t_in + rho_c[2]
+    cp = cp_c[0] * t_in + cp_c[1]
+    mu = np.exp(mu_c[0] * t_in**3 + mu_c[1] * t_in**2 + mu_c[2] * t_in + mu_c[3])   # fitted as ln(mu)
+    k = k_c[0] * t_in + k_c[1]
+
+    def h(t):
+        return cp_c[0] / 2 * (t**2 - T_REF_K**2) + cp_c[1] * (t - T_REF_K)
+
+    np.testing.assert_allclose(f.density_kg_m3(t_in), rho, rtol=1e-13)
+    np.testing.assert_allclose(f.cp_J_kg_K(t_in), cp, rtol=1e-13)
+    np.testing.assert_allclose(f.viscosity_Pa_s(t_in), mu, rtol=1e-12)
+    np.testing.assert_allclose(f.conductivity_W_m_K(t_in), k, rtol=1e-13)
+    np.testing.assert_allclose(f.prandtl(t_in), cp * mu / k, rtol=1e-12)
+    np.testing.assert_allclose(f.enthalpy_J_kg(t_in), h(t_in), rtol=1e-12, atol=1e-8)
+    # outside the fit: properties held at the end values, enthalpy linear with the end-point cp
+    assert f.cp_J_kg_K(200.0) == pytest.approx(cp[0], rel=1e-13)
+    assert f.enthalpy_J_kg(200.0) == pytest.approx(h(250.0) - 50.0 * cp[0], rel=1e-12)
+    assert f.enthalpy_J_kg(500.0) == pytest.approx(h(450.0) + 50.0 * cp[-1], rel=1e-12)
+    # a gas: ideal-gas density p / (R T) at the clamped temperature
+    gas = Fluid("g", "hand-checked gas", "test", 250.0, 450.0, (), cp_c, mu_c, k_c, is_gas=True,
+                gas_constant_J_kg_K=287.0)
+    assert gas.density_kg_m3(300.0, 2.0e5) == pytest.approx(2.0e5 / (287.0 * 300.0), rel=1e-14)
+    assert gas.density_kg_m3(100.0, 2.0e5) == pytest.approx(2.0e5 / (287.0 * 250.0), rel=1e-14)
 
 
 def test_gas_density_needs_pressure():

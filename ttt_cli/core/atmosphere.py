@@ -34,7 +34,7 @@ from .constants import (
     P_SL_PA,
     T_SL_K,
 )
-from .fastmath import _jit, clip
+from .fastmath import _jit, stack_columns, unstack
 
 __all__ = [
     "Atmosphere",
@@ -83,20 +83,11 @@ def _base_values() -> tuple[tuple[float, ...], tuple[float, ...]]:
 
 
 _T_BASE_K, _P_BASE_PA = _base_values()
-# Per layer: p = p_b * exp(e * ln(T/T_b) + c * (H - H_b)), with e = -g0M/(R* L), c = 0 on
-# gradient layers and e = 0, c = -g0M/(R* T_b) on isothermal ones: one formula, no branches.
+# Per layer: p = p_b * exp(e * ln(T/T_b)) with e = -g0M/(R* L) on gradient layers, and
+# p = p_b * exp(c * (H - H_b)) with e = 0, c = -g0M/(R* T_b) on isothermal ones.
 _EXP = tuple(0.0 if lapse == 0.0 else -_GMR_K_M / lapse for lapse in _LAPSE_K_M)
 _COEF = tuple(-_GMR_K_M / t if lapse == 0.0 else 0.0 for lapse, t in zip(_LAPSE_K_M, _T_BASE_K))
-_H_UPPER_M = _H_BASE_M[1:]  # searched to find the layer index 0..6
-
-_A_H_BASE = np.array(_H_BASE_M)
-_A_LAPSE = np.array(_LAPSE_K_M)
-_A_T_BASE = np.array(_T_BASE_K)
-_A_P_BASE = np.array(_P_BASE_PA)
-_A_EXP = np.array(_EXP)
-_A_COEF = np.array(_COEF)
-_A_H_UPPER = np.array(_H_UPPER_M)
-LAYERS = np.array([_A_H_BASE, _A_T_BASE, _A_LAPSE, _A_P_BASE, _A_EXP, _A_COEF, np.append(_A_H_UPPER, np.inf)])
+LAYERS = np.array([_H_BASE_M, _T_BASE_K, _LAPSE_K_M, _P_BASE_PA, _EXP, _COEF, _H_BASE_M[1:] + (np.inf,)])
 """The layer table of :func:`std_atmosphere_scalar`: base H, T, lapse, p, exponent, coefficient, top."""
 
 _GAMMA_R = GAMMA_AIR * R_AIR_1976_J_KG_K
@@ -145,27 +136,22 @@ def std_atmosphere_scalar(z, layers):
     return temp, layers[3, i] * np.exp(arg)
 
 
-def _scalar_std(altitude_m: float) -> tuple[float, float]:
-    """(T_std K, p Pa) for one float geometric altitude."""
-    return std_atmosphere_scalar(float(altitude_m), LAYERS)
+@_jit
+def atmosphere_scalar(z, temp_offset, layers):
+    """(T K, p Pa, rho kg/m^3, a m/s) at geometric altitude ``z`` (m) on an ISA + ``temp_offset`` (K)
+    day: the offset shifts the temperature at unchanged pressure; ideal-gas density, sqrt(gamma R T)."""
+    temp, p = std_atmosphere_scalar(z, layers)
+    temp += temp_offset
+    return temp, p, p / (R_AIR_1976_J_KG_K * temp), np.sqrt(_GAMMA_R * temp)
 
 
-def _array_std(altitude_m, need_pressure: bool = True):
-    """(T_std K, p Pa or None) for an array of geometric altitudes."""
-    z = clip(altitude_m, ALTITUDE_MIN_M, ALTITUDE_MAX_M)
-    h = EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
-    i = np.searchsorted(_A_H_UPPER, h, side="right")
-    dh = h - _A_H_BASE[i]
-    t_b = _A_T_BASE[i]
-    temp = t_b + _A_LAPSE[i] * dh
-    if not need_pressure:
-        return temp, None
-    arg = np.log(temp / t_b)
-    arg *= _A_EXP[i]
-    arg += _A_COEF[i] * dh
-    pressure = np.exp(arg)
-    pressure *= _A_P_BASE[i]
-    return temp, pressure
+@_jit
+def atmosphere_columns(A, layers):
+    """:func:`atmosphere_scalar` per column; A rows altitude, temperature offset. Returns (4, columns)."""
+    out = np.empty((4, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c], out[1, c], out[2, c], out[3, c] = atmosphere_scalar(A[0, c], A[1, c], layers)
+    return out
 
 
 def atmosphere(altitude_m, temp_offset_K=0.0) -> Atmosphere:
@@ -176,18 +162,9 @@ def atmosphere(altitude_m, temp_offset_K=0.0) -> Atmosphere:
     Altitudes are clamped to [-1000, 86000] m.  Inputs broadcast; floats give floats.
     """
     if isinstance(altitude_m, (float, int)) and isinstance(temp_offset_K, (float, int)):
-        temp, pressure = _scalar_std(altitude_m)
-        temp += temp_offset_K
-        return Atmosphere(temp, pressure, pressure / (R_AIR_1976_J_KG_K * temp),
-                          math.sqrt(_GAMMA_R * temp))
-    temp, pressure = _array_std(np.asarray(altitude_m, dtype=float))
-    if not (isinstance(temp_offset_K, (float, int)) and temp_offset_K == 0.0):
-        temp = temp + temp_offset_K
-        if pressure.shape != temp.shape:  # offset array broadcast the altitudes
-            pressure = np.broadcast_to(pressure, temp.shape).copy()
-    density = pressure / (R_AIR_1976_J_KG_K * temp)
-    sound = np.sqrt(_GAMMA_R * temp)
-    return Atmosphere(temp, pressure, density, sound)
+        return Atmosphere(*atmosphere_scalar(float(altitude_m), float(temp_offset_K), LAYERS))
+    shape, A = stack_columns(altitude_m, temp_offset_K)
+    return Atmosphere(*unstack(atmosphere_columns(A, LAYERS), shape))
 
 
 def speed_of_sound_m_s(temp_K, gamma=GAMMA_AIR):
@@ -199,13 +176,7 @@ def speed_of_sound_m_s(temp_K, gamma=GAMMA_AIR):
 
 def true_airspeed_m_s(mach, altitude_m, temp_offset_K=0.0):
     """True airspeed (m/s) at Mach ``mach`` and geometric ``altitude_m`` (m), ISA + dT (K)."""
-    if isinstance(altitude_m, (float, int)) and isinstance(temp_offset_K, (float, int)):
-        temp = _scalar_std(altitude_m)[0] + temp_offset_K
-        sound = math.sqrt(_GAMMA_R * temp)
-    else:
-        temp = _array_std(np.asarray(altitude_m, dtype=float), need_pressure=False)[0]
-        sound = np.sqrt(_GAMMA_R * (temp + temp_offset_K))
-    return mach * sound
+    return mach * atmosphere(altitude_m, temp_offset_K).speed_of_sound_m_s
 
 
 def total_temperature_K(static_temp_K, mach, gamma=GAMMA_AIR):

@@ -1,7 +1,7 @@
 """Controllers: PI with output saturation and anti-windup — the one implementation all loops use."""
 from __future__ import annotations
 
-import numpy as np
+from . import fastmath as _fm
 
 
 def pi_controller(error, integrator, kp, ki, out_min, out_max, tracking_time_s=None):
@@ -11,16 +11,13 @@ def pi_controller(error, integrator, kp, ki, out_min, out_max, tracking_time_s=N
     ``dI/dt = ki·e + (u − raw)/T_t``. While the output is saturated the second term pulls the
     integrator back toward the limit, so it cannot wind up and the loop recovers as soon as the
     error changes sign. Unlike switching integration off at the limit, this right-hand side is
-    continuous, which keeps a stiff solver from chattering along the limit. ``T_t`` defaults to the
-    integral time kp/ki (then the integrator settles exactly at the limit); with ``ki = 0`` (pure P
-    control) the integrator stays put.
+    continuous, which keeps a stiff solver from chattering along the limit. ``T_t`` [s] defaults to
+    the integral time kp/ki (then the integrator settles exactly at the limit); with ``ki = 0``
+    (pure P control) the integrator stays put. ``kp``, ``ki`` [1/s] and ``T_t`` are scalars.
 
+    Evaluated by the compiled :func:`~ttt_cli.core.fastmath.pi_tracking_scalar` (the kernels' code).
     Returns ``(u, dI/dt)``.
     """
-    raw = kp * error + integrator
-    u = np.minimum(np.maximum(raw, out_min), out_max)
-    if tracking_time_s is None:
-        if ki == 0:
-            return u, 0.0 * raw
-        tracking_time_s = kp / ki if kp > 0 else 1.0
-    return u, ki * error + (u - raw) / tracking_time_s
+    shape, A = _fm.stack_columns(error, integrator, out_min, out_max)
+    tt = 0.0 if tracking_time_s is None else float(tracking_time_s)
+    return _fm.unstack(_fm.pi_control(A, float(kp), float(ki), tt), shape)

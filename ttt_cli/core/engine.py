@@ -201,10 +201,8 @@ class TurbofanDesign:
 
 
 class EngineState(NamedTuple):
-    """Cycle outputs of one engine; every field has the broadcast shape of the inputs.
-
-    (``Tt2_K`` and ``Pt2_Pa`` are read-only broadcast views, the rest fresh arrays.)
-    """
+    """Cycle outputs of one engine; every field has the broadcast shape of the inputs (the rows of
+    one kernel output array; numpy floats for scalar inputs)."""
 
     net_thrust_N: np.ndarray        # gross - ram drag; may be negative (idle, large bleed)
     thrust_N: np.ndarray            # reported thrust: net thrust saturated at >= 0
@@ -260,15 +258,20 @@ class ThrustControllerGains:
     tracking_time_s: float = 1.0
 
 
-# --- pure building blocks ---------------------------------------------------------------------
+# --- pure building blocks (the kernel's own functions, broadcast) -----------------------------
 
 def inlet_pressure_recovery(mach, recovery_max=1.0):
     """Inlet total-pressure recovery Pt2/Pt0: MIL-E-5008B above Mach 1, times ``recovery_max``.
 
     eta_r = 1 for M0 <= 1 and 1 - 0.075 (M0 - 1)**1.35 above (Mattingly 2002).
     """
-    excess = np.maximum(np.asarray(mach, dtype=float) - 1.0, 0.0)
-    return recovery_max * (1.0 - 0.075 * excess**1.35)
+    shape, A = _fm.stack_columns(mach, recovery_max)
+    return _fm.unstack(_fm.inlet_recovery(A), shape)[0]
+
+
+def _nozzle(expanded, *args):
+    shape, A = _fm.stack_columns(*args)
+    return _fm.unstack(_fm.nozzle_gross_thrust(A, expanded), shape)[0]
 
 
 def convergent_nozzle_gross_thrust_N(mdot_kg_s, Tt_K, Pt_Pa, p_amb_Pa, gamma, cp_J_kg_K,
@@ -279,126 +282,20 @@ def convergent_nozzle_gross_thrust_N(mdot_kg_s, Tt_K, Pt_Pa, p_amb_Pa, gamma, cp
     above it the exit is sonic and the under-expansion adds ``A9 (p9 - p0) = mdot V9 (1 -
     NPR_crit/NPR) / gamma``. NPR < 1 gives a dead jet (no reverse flow). Branch-free.
     """
-    g = gamma
-    npr = np.maximum(Pt_Pa / p_amb_Pa, 1.0)
-    npr_exit = np.minimum(npr, (0.5 * (g + 1.0)) ** (g / (g - 1.0)))
-    v_exit = np.sqrt(2.0 * cp_J_kg_K * Tt_K * (1.0 - npr_exit ** (-(g - 1.0) / g)))
-    return mdot_kg_s * v_exit * (velocity_coefficient + (1.0 - npr_exit / npr) / g)
+    return _nozzle(False, mdot_kg_s, Tt_K, Pt_Pa, p_amb_Pa, gamma, cp_J_kg_K, velocity_coefficient)
 
 
 def expanded_nozzle_gross_thrust_N(mdot_kg_s, Tt_K, Pt_Pa, p_amb_Pa, gamma, cp_J_kg_K,
                                    velocity_coefficient=1.0):
     """Gross thrust of a variable convergent-divergent nozzle expanded to ambient pressure."""
-    g = gamma
-    npr = np.maximum(Pt_Pa / p_amb_Pa, 1.0)
-    return mdot_kg_s * velocity_coefficient * np.sqrt(
-        2.0 * cp_J_kg_K * Tt_K * (1.0 - npr ** (-(g - 1.0) / g)))
-
-
-def _flight(T0_K, p0_Pa, M0, d: TurbofanDesign):
-    """Fan-face totals, flight speed and corrected-flow factors (shared by the cycle functions)."""
-    T0_K = np.asarray(T0_K, dtype=float)
-    M0 = np.asarray(M0, dtype=float)
-    g = d.gamma_air
-    ram = 1.0 + 0.5 * (g - 1.0) * M0 * M0
-    Tt2 = T0_K * ram                                   # adiabatic inlet
-    Pt2 = p0_Pa * ram ** (g / (g - 1.0)) * inlet_pressure_recovery(M0, d.inlet_recovery_max)
-    V0 = M0 * np.sqrt((g - 1.0) * d.cp_air_J_kg_K * T0_K)   # sqrt(gamma R T0)
-    sqrt_theta2 = np.sqrt(Tt2 / T_SL_K)
-    delta2 = Pt2 / P_SL_PA
-    return Tt2, Pt2, V0, sqrt_theta2, delta2
+    return _nozzle(True, mdot_kg_s, Tt_K, Pt_Pa, p_amb_Pa, gamma, cp_J_kg_K, velocity_coefficient)
 
 
 def _cycle(N, T0_K, p0_Pa, M0, d: TurbofanDesign, w2c_design_kg_s, bleed_kg_s, power_W):
-    """The cycle for a given design corrected airflow (see :func:`turbofan_state`).
-
-    Evaluated by the compiled kernel :func:`~ttt_cli.core.fastmath.turbofan_cycle` (same equations,
-    same order); :func:`_cycle_numpy` is the numpy reference.
-    """
-    shape, cols = _fm.as_columns(N, T0_K, p0_Pa, M0, bleed_kg_s, power_W)
-    n, t0, p0, m0, bleed, power = cols
-    v = _fm.turbofan_cycle(n, t0, p0, m0, float(w2c_design_kg_s), bleed, power, d._kernel_params)
-    if shape == ():
-        return EngineState(*v[:, 0])
-    return EngineState(*v.reshape((v.shape[0],) + shape))
-
-
-def _cycle_numpy(N, T0_K, p0_Pa, M0, d: TurbofanDesign, w2c_design_kg_s, bleed_kg_s, power_W):
-    """The cycle for a given design corrected airflow, in numpy (reference for the kernel)."""
-    g, cp = d.gamma_air, d.cp_air_J_kg_K
-    gt, cpt = d.gamma_gas, d.cp_gas_J_kg_K
-    Tt2, Pt2, V0, sqrt_theta2, delta2 = _flight(T0_K, p0_Pa, M0, d)
-    p0 = np.asarray(p0_Pa, dtype=float)
-
-    Nc = np.maximum(np.asarray(N, dtype=float), 1e-3) / sqrt_theta2  # guard: N -> 0 is no engine
-    NLc = Nc ** d.lp_speed_exponent
-    W2 = w2c_design_kg_s * NLc ** d.airflow_speed_exponent * delta2 / sqrt_theta2
-    bpr = d.bypass_ratio * Nc ** (-d.bpr_speed_exponent)
-    W_core = W2 / (1.0 + bpr)
-    W_bypass = W2 - W_core
-
-    # polytropic efficiencies fall off away from design corrected speed (per spool)
-    eff_lp = 1.0 - d.efficiency_speed_falloff * (1.0 - NLc) ** 2
-    eff_hp = 1.0 - d.efficiency_speed_falloff * (1.0 - Nc) ** 2
-    # Euler work: temperature rise ~ blade speed squared along the operating line
-    tau_f = 1.0 + (d.fan_temperature_ratio - 1.0) * NLc * NLc
-    Tt13 = Tt2 * tau_f
-    ex_c = g / (g - 1.0)
-    Pt13 = Pt2 * tau_f ** (ex_c * d.fan_polytropic_efficiency * eff_lp)
-    tau_hpc = 1.0 + d.hpc_temperature_rise_coefficient * Nc * Nc / tau_f
-    Tt3 = Tt13 * tau_hpc
-    Pt3 = Pt13 * tau_hpc ** (ex_c * d.compressor_polytropic_efficiency * eff_hp)
-
-    # burner: the operating line fixes Tt4; energy balance gives the fuel-air ratio
-    Tt4 = Tt2 * d.tt4_tt2_design * Nc ** d.tt4_speed_exponent
-    f = (cpt * Tt4 - cp * Tt3) / (d.burner_efficiency * d.fuel_lower_heating_value_J_kg - cpt * Tt4)
-    W_burner = W_core - bleed_kg_s                    # bleed leaves at compressor discharge
-    wf = f * W_burner
-    W4 = W_burner + wf
-
-    # turbines: HPT drives the HPC (core flow, Tt13 -> Tt3) and the offtake; LPT drives the fan
-    # (total flow, Tt2 -> Tt13)
-    per_K = 1.0 / (d.mechanical_efficiency * W4 * cpt)
-    Tt45 = Tt4 - (W_core * cp * (Tt3 - Tt13) + power_W) * per_K
-    Tt5 = Tt45 - W2 * cp * (Tt13 - Tt2) * per_K
-    ex_t = gt / ((gt - 1.0) * d.turbine_polytropic_efficiency)
-    pi_hpt = (Tt45 / Tt4) ** (ex_t / eff_hp)
-    pi_lpt = (Tt5 / Tt45) ** (ex_t / eff_lp)
-    Pt5 = Pt3 * d.burner_pressure_ratio * pi_hpt * pi_lpt
-
-    Cv = d.nozzle_velocity_coefficient
-    if d.mixed_exhaust:
-        # ideal enthalpy mixing; total pressure mass-averaged times the mixer loss
-        W6 = W4 + W_bypass
-        cpW = W4 * cpt + W_bypass * cp
-        cp6 = cpW / W6
-        R6 = (W4 * cpt * (gt - 1.0) / gt + W_bypass * cp * (g - 1.0) / g) / W6
-        Tt6 = (W4 * cpt * Tt5 + W_bypass * cp * Tt13) / cpW
-        Pt6 = d.mixer_pressure_ratio * (W4 * Pt5 + W_bypass * Pt13) / W6
-        F_gross = expanded_nozzle_gross_thrust_N(W6, Tt6, Pt6, p0, cp6 / (cp6 - R6), cp6, Cv)
-        npr = Pt6 / p0
-    else:
-        F_gross = (convergent_nozzle_gross_thrust_N(W4, Tt5, Pt5, p0, gt, cpt, Cv)
-                   + convergent_nozzle_gross_thrust_N(W_bypass, Tt13, Pt13, p0, g, cp, Cv))
-        npr = Pt5 / p0
-    Fn = F_gross - W2 * V0                            # overboard bleed leaves with ~no axial momentum
-
-    # bearing station temperatures: buffer air plus a fraction of the gap to the local gas path
-    hpt_bearing = Tt3 + d.hpt_bearing_gap_fraction * (Tt45 - Tt3)
-    lpt_bearing = Tt13 + d.lpt_bearing_gap_fraction * (Tt5 - Tt13)
-
-    shape = np.shape(Fn)                              # fan-face totals do not depend on N
-    return EngineState(
-        net_thrust_N=Fn, thrust_N=np.maximum(Fn, 0.0), fuel_flow_kg_s=wf,
-        core_airflow_kg_s=W_core, bypass_airflow_kg_s=W_bypass,
-        Tt2_K=np.broadcast_to(Tt2, shape), Pt2_Pa=np.broadcast_to(Pt2, shape),
-        Tt13_K=Tt13, Pt13_Pa=Pt13, Tt3_K=Tt3, Pt3_Pa=Pt3,
-        Tt4_K=Tt4, Tt45_K=Tt45, Tt5_K=Tt5, Pt5_Pa=Pt5,
-        corrected_speed=Nc, fan_corrected_speed=NLc, fuel_air_ratio=f,
-        nozzle_pressure_ratio=npr, core_pressure_ratio=Pt5 / p0, bypass_pressure_ratio=Pt13 / p0,
-        fan_bearing_K=Tt13, compressor_bearing_K=Tt3, hpt_bearing_K=hpt_bearing,
-        lpt_bearing_K=lpt_bearing,
-    )
+    """The cycle for a given design corrected airflow (see :func:`turbofan_state`), evaluated by the
+    compiled kernel :func:`~ttt_cli.core.fastmath.turbofan_cycle`."""
+    shape, A = _fm.stack_columns(N, T0_K, p0_Pa, M0, bleed_kg_s, power_W)
+    return EngineState(*_fm.unstack(_fm.turbofan_cycle(A, float(w2c_design_kg_s), d._kernel_params), shape))
 
 
 # --- public cycle API -------------------------------------------------------------------------
@@ -434,9 +331,9 @@ def turbofan_state(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesi
 
 
 def _spool_limits(T0_K, p0_Pa, M0, design: TurbofanDesign):
-    shape, (t0, _, m0) = _fm.as_columns(T0_K, p0_Pa, M0)
-    v = _fm.spool_limits(t0, m0, design._kernel_params, design._limit_params)
-    return v[0].reshape(shape), v[1].reshape(shape)
+    shape, A = _fm.stack_columns(T0_K, p0_Pa, M0)   # p0 does not enter the limits, but shapes them
+    v = _fm.spool_limits(np.ascontiguousarray(A[::2]), design._kernel_params, design._limit_params)
+    return _fm.unstack(v, shape)
 
 
 def idle_spool_speed(T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign()):
@@ -447,7 +344,7 @@ def idle_spool_speed(T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign())
     FADEC lowers idle in flight so that idle net thrust is about zero in a descent (the paper
     saturates engine thrust at 0 lbf). Evaluated by :func:`~ttt_cli.core.fastmath.spool_limits`.
     """
-    return _spool_limits(T0_K, p0_Pa, M0, design)[0] * 1.0   # 0-d input: a numpy float, as before
+    return _spool_limits(T0_K, p0_Pa, M0, design)[0]
 
 
 def max_spool_speed(T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign()):
@@ -466,42 +363,11 @@ def steady_fuel_flow_and_slope(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = 
 
     Only the part of the cycle that sets the fuel flow is evaluated (core airflow, Tt3, Tt4,
     burner balance), so this is much cheaper than :func:`turbofan_state`. Evaluated by the
-    compiled kernel :func:`~ttt_cli.core.fastmath.steady_fuel_flow` (same equations, same order).
+    compiled kernel :func:`~ttt_cli.core.fastmath.steady_fuel_flow`.
     """
-    shape, (n, t0, p0, m0, bleed) = _fm.as_columns(speed, T0_K, p0_Pa, M0, bleed_kg_s)
-    v = _fm.steady_fuel_flow(n, t0, p0, m0, float(design.design_corrected_airflow_kg_s), bleed,
-                             design._kernel_params)
-    if shape == ():
-        return v[0, 0], v[1, 0]
-    return v[0].reshape(shape), v[1].reshape(shape)
-
-
-def _steady_fuel_flow_and_slope_numpy(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign(),
-                                      bleed_kg_s=0.0):
-    """Numpy reference of :func:`steady_fuel_flow_and_slope`."""
-    d = design
-    Tt2, _, _, sqrt_theta2, delta2 = _flight(T0_K, p0_Pa, M0, d)
-    Nc = np.maximum(np.asarray(speed, dtype=float), 1e-3) / sqrt_theta2
-    a, b, c, k = (d.airflow_speed_exponent, d.tt4_speed_exponent, d.bpr_speed_exponent,
-                  d.lp_speed_exponent)
-    cp, cpt = d.cp_air_J_kg_K, d.cp_gas_J_kg_K
-    bpr = d.bypass_ratio * Nc ** (-c)
-    W_core = d.design_corrected_airflow_kg_s * Nc ** (k * a) * delta2 / (sqrt_theta2 * (1.0 + bpr))
-    dW_core = W_core * (k * a + c * bpr / (1.0 + bpr)) / Nc
-    # Tt3/Tt2 = tau_f + B Nc**2 with tau_f = 1 + A Nc**(2k)
-    A = d.fan_temperature_ratio - 1.0
-    B = d.hpc_temperature_rise_coefficient
-    A_Nc2k = A * Nc ** (2.0 * k)
-    B_Nc2 = B * Nc * Nc
-    Tt3 = Tt2 * (1.0 + A_Nc2k + B_Nc2)
-    dTt3 = Tt2 * 2.0 * (k * A_Nc2k + B_Nc2) / Nc
-    Tt4 = Tt2 * d.tt4_tt2_design * Nc ** b
-    dTt4 = b * Tt4 / Nc
-    den = d.burner_efficiency * d.fuel_lower_heating_value_J_kg - cpt * Tt4
-    f = (cpt * Tt4 - cp * Tt3) / den
-    df = (cpt * dTt4 * (1.0 + f) - cp * dTt3) / den
-    W_burner = W_core - bleed_kg_s
-    return f * W_burner, (df * W_burner + f * dW_core) / sqrt_theta2
+    shape, A = _fm.stack_columns(speed, T0_K, p0_Pa, M0, bleed_kg_s)
+    return _fm.unstack(_fm.steady_fuel_flow(A, float(design.design_corrected_airflow_kg_s),
+                                            design._kernel_params), shape)
 
 
 def steady_fuel_flow_kg_s(speed, T0_K, p0_Pa, M0, design: TurbofanDesign = TurbofanDesign(),

@@ -1,17 +1,26 @@
-"""Small numeric helpers and compiled kernels for the right-hand side, where numpy's per-call
-overhead on tiny arrays dominates.
+"""The model equations, compiled: every formula of the right-hand side exists once, here, as numba code.
+
+Three layers, all built on the same scalar functions:
+
+* the scalar physics (``f_*``, ``*_scalar``, ``_..._col``): one point, plain floats;
+* the whole-aircraft kernel (:mod:`~ttt_cli.core.fastrhs`) calls them per state column;
+* the column kernels below run them over the columns of a matrix of inputs, for the numpy-level
+  functions of the model modules (``engine.turbofan_state``, ``Fluid.cp_J_kg_K``,
+  ``CounterflowHeatExchanger.derivatives``, ...). Those are thin wrappers: :func:`stack_columns`
+  broadcasts their arguments to one shape and stacks them as the rows of a matrix (one column per
+  point), a kernel evaluates every column, :func:`unstack` hands the output rows back in that shape.
 
 The kernels are compiled with numba (``cache=True``: the machine code is stored in ``__pycache__``
 beside this file, so only the first run on a machine pays the compile). Rules they all follow:
 
 * no ``fastmath``: IEEE semantics, so results are deterministic and NaN propagates — the solver's
   sparsity probe sets single states to NaN and looks for NaN in the derivatives. ``min``/``max``/
-  clamps are written so that a NaN input gives a NaN output, as ``np.minimum``/``np.maximum`` do;
-* ``error_model="numpy"``: a division by zero gives inf/NaN as numpy does, never an exception;
-* the operations are done in the same order as the numpy reference implementations, so results
-  agree to rounding.
+  clamps are written so that a NaN input gives a NaN output, as ``np.minimum``/``np.maximum`` do
+  (:func:`_max_c`, :func:`_min_c`);
+* ``error_model="numpy"``: a division by zero gives inf/NaN as numpy does, never an exception.
 
-Fluids are passed to kernels as a packed float64 array (see :func:`pack_fluid`).
+Fluids are passed to kernels as a packed float64 array (see :func:`pack_fluid`), maps as their grid
+axes and flattened tables (``Map2D._gx``, ``_gy``, ``_zflat``).
 """
 from __future__ import annotations
 
@@ -21,17 +30,6 @@ from numba import njit
 from .constants import GAMMA_AIR, P_SL_PA, R_AIR_J_KG_K, T_SL_K
 
 _min, _max = np.minimum, np.maximum
-
-
-def cached_check(obj, key, check) -> bool:
-    """``check()`` evaluated once per ``key`` and remembered on ``obj`` (the fast-path eligibility of a
-    model: recomputed only if what it depends on, e.g. the fluid objects, is swapped)."""
-    cached = obj.__dict__.get("_fast_cache")
-    if cached is not None and cached[0] == key:
-        return cached[1]
-    ok = check()
-    obj.__dict__["_fast_cache"] = (key, ok)
-    return ok
 
 
 def clip(x, lo, hi):
@@ -45,6 +43,68 @@ def _jit(fn):
 
 def _inline(fn):
     return njit(cache=True, nogil=True, error_model="numpy")(fn)
+
+
+def _glue(fn):
+    """A small piece shared by several kernels, inlined into each caller at numba-IR level. LLVM does
+    not inline every nested numba call; measured, the pump and IPP kernels ran 30-50 % slower with
+    these pieces as calls. Helpers that return a tuple or only read an array's size stayed slow even
+    inlined, so the hot ones return one value and take grid sizes as integers."""
+    return njit(cache=True, nogil=True, error_model="numpy", inline="always")(fn)
+
+
+# --- broadcasting for the column kernels (Python side) ---------------------------------------------
+_SCALAR_TYPES = frozenset((float, int, bool, np.float64, np.float32, np.int64, np.int32, np.bool_))
+
+
+def stack_columns(*args):
+    """Broadcast the arguments to one shape and stack them as the rows of a C-contiguous float64
+    matrix of shape (len(args), size): the input of a column kernel. Returns (shape, matrix)."""
+    shape = None
+    for a in args:
+        if type(a) in _SCALAR_TYPES:
+            continue
+        s = a.shape if type(a) is np.ndarray else np.shape(a)
+        if shape is None:
+            shape = s
+        elif s != shape:   # mixed shapes: numpy's broadcasting rules
+            shape = np.broadcast(*args).shape
+            break
+    if shape is None:  # scalars only (the solver's one-column calls): no broadcasting to do
+        return (), np.array(args, dtype=np.float64).reshape(len(args), 1)
+    A = np.empty((len(args),) + shape)
+    for i, a in enumerate(args):
+        A[i] = a
+    return shape, A.reshape(len(args), -1)
+
+
+def _lift(a, shape):
+    """(m, *s) -> (m, *shape) by numpy's trailing-axis broadcasting of s against shape."""
+    s = a.shape[1:]
+    a = a.reshape(a.shape[:1] + (1,) * (len(shape) - len(s)) + s)
+    return np.broadcast_to(a, a.shape[:1] + shape)
+
+
+def stack_states(x, *args):
+    """States ``x`` of shape (m,) or (m, ...) and inputs broadcast to one trailing shape. Returns
+    (shape, X (m, size), A (len(args), size)), both C-contiguous float64 (see :func:`stack_columns`)."""
+    x = np.asarray(x, dtype=np.float64)
+    shape, A = stack_columns(*args)
+    if x.shape[1:] != shape:
+        full = np.broadcast_shapes(x.shape[1:], shape)
+        if full != shape:
+            A = np.ascontiguousarray(_lift(A.reshape(A.shape[:1] + shape), full)).reshape(A.shape[0], -1)
+        x = _lift(x, full)
+        shape = full
+    return shape, np.ascontiguousarray(x).reshape(x.shape[0], -1), A
+
+
+def unstack(v, shape):
+    """The rows of a column kernel's output (m, size) in the inputs' shape: a tuple of m arrays, or
+    of m numpy floats when the inputs were scalars."""
+    if shape == ():
+        return tuple(v[:, 0])
+    return tuple(v.reshape(v.shape[:1] + shape))
 
 
 # --- NaN-propagating scalar helpers -----------------------------------------------------------------
@@ -65,6 +125,8 @@ def _min_c(a, c):
 _T_MIN, _T_MAX, _IS_GAS, _R, _VISC_LOG, _H_REF, _CP_LO, _CP_HI = range(8)
 _O_RHO, _N_RHO, _O_CP, _N_CP, _O_MU, _N_MU, _O_K, _N_K, _O_H, _N_H = range(8, 18)
 _HDR = 18
+# property codes of f_property / fluid_properties
+RHO, CP, MU, K, H, PR = range(6)
 
 
 def pack_fluid(t_min, t_max, is_gas, gas_constant, viscosity_is_log, h_ref, cp_lo, cp_hi,
@@ -85,7 +147,8 @@ def pack_fluid(t_min, t_max, is_gas, gas_constant, viscosity_is_log, h_ref, cp_l
 
 @_inline
 def _poly(pk, which, x):
-    """Horner's scheme, same operation order as ``fluids._horner`` (a constant gives c + 0 x)."""
+    """Horner's scheme on a coefficient block, highest power first (a constant gives c + 0 x, so NaN
+    still propagates)."""
     off = int(pk[which])
     n = int(pk[which + 1])
     r = pk[off]
@@ -98,6 +161,7 @@ def _poly(pk, which, x):
 
 @_inline
 def _clamp(pk, t):
+    """Temperature clamped to the fit range [t_min, t_max] (NaN stays NaN)."""
     lo = pk[_T_MIN]
     hi = pk[_T_MAX]
     t = lo if t < lo else t
@@ -106,11 +170,14 @@ def _clamp(pk, t):
 
 @_inline
 def f_cp(pk, temp):
+    """Isobaric specific heat [J/(kg K)] at ``temp`` [K]."""
     return _poly(pk, _O_CP, _clamp(pk, temp))
 
 
-@_inline
+@_glue
 def f_enthalpy(pk, temp):
+    """Specific enthalpy [J/kg] relative to the reference temperature: the integral of cp, continued
+    linearly with the end-of-range cp outside the fit (so d h/d T = cp everywhere)."""
     t = _clamp(pk, temp)
     return (_poly(pk, _O_H, t) - pk[_H_REF]
             + pk[_CP_LO] * _min_c(temp - pk[_T_MIN], 0.0)
@@ -126,6 +193,7 @@ def _density_clamped(pk, t, p):
 
 @_inline
 def f_density(pk, temp, p):
+    """Density [kg/m^3]: ideal gas p / (R T) for a gas (p in Pa), the polynomial for a liquid."""
     return _density_clamped(pk, _clamp(pk, temp), p)
 
 
@@ -135,9 +203,48 @@ def _viscosity_clamped(pk, t):
     return np.exp(v) if pk[_VISC_LOG] != 0.0 else v
 
 
+@_glue
+def f_property(pk, which, temp, p):
+    """One property (code RHO, CP, MU, K, H or PR) at ``temp`` [K] and, for a gas's density, ``p`` [Pa]."""
+    if which == RHO:
+        return f_density(pk, temp, p)
+    if which == H:
+        return f_enthalpy(pk, temp)
+    t = _clamp(pk, temp)
+    if which == CP:
+        return _poly(pk, _O_CP, t)
+    if which == MU:
+        return _viscosity_clamped(pk, t)
+    if which == K:
+        return _poly(pk, _O_K, t)
+    return _poly(pk, _O_CP, t) * _viscosity_clamped(pk, t) / _poly(pk, _O_K, t)
+
+
+@_jit
+def fluid_property(pk, which, temp, p):
+    """Property ``which`` (int code) at every temperature of the 1-D ``temp`` [K], at one pressure
+    ``p`` [Pa] (used by a gas's density only)."""
+    out = np.empty(temp.shape[0])
+    for i in range(temp.shape[0]):
+        out[i] = f_property(pk, which, temp[i], p)
+    return out
+
+
+@_jit
+def fluid_properties(pk, which, A):
+    """Properties ``which`` (int codes) at temperatures A[0] [K] and pressures A[1] [Pa]:
+    (len(which), columns)."""
+    out = np.empty((which.shape[0], A.shape[1]))
+    for c in range(A.shape[1]):
+        for r in range(which.shape[0]):
+            out[r, c] = f_property(pk, which[r], A[0, c], A[1, c])
+    return out
+
+
 @_inline
 def f_temp_from_enthalpy(pk, h, guess):
-    """Two Newton steps on h(T) = h from ``guess`` (as ``thermal.temp_from_enthalpy_K``)."""
+    """Temperature [K] at enthalpy ``h`` [J/kg]: two Newton steps on h(T) = h from ``guess`` (h is
+    smooth and nearly linear in T)."""
     t = guess
     for _ in range(2):
         t = t + (h - f_enthalpy(pk, t)) / f_cp(pk, t)
@@ -145,95 +252,83 @@ def f_temp_from_enthalpy(pk, h, guess):
 
 
 @_jit
-def enthalpy_1d(pk, temp):
-    out = np.empty(temp.shape[0])
-    for i in range(temp.shape[0]):
-        out[i] = f_enthalpy(pk, temp[i])
-    return out
-
-
-@_jit
-def enthalpy_scalar(pk, temp):
-    return f_enthalpy(pk, temp)
-
-
-@_jit
-def cp_1d(pk, temp):
-    out = np.empty(temp.shape[0])
-    for i in range(temp.shape[0]):
-        out[i] = f_cp(pk, temp[i])
-    return out
-
-
-@_jit
-def density_1d(pk, temp, p):
-    """Density; ``p`` has length 1 (broadcast) or the length of ``temp``."""
-    out = np.empty(temp.shape[0])
-    sp = 1 if p.shape[0] > 1 else 0
-    for i in range(temp.shape[0]):
-        out[i] = f_density(pk, temp[i], p[i * sp])
-    return out
-
-
-@_jit
-def temp_from_enthalpy_1d(pk, h, guess):
-    """Vectorised two-step Newton inversion; ``h`` and ``guess`` have length 1 or n."""
-    n = max(h.shape[0], guess.shape[0])
-    sh = 1 if h.shape[0] > 1 else 0
-    sg = 1 if guess.shape[0] > 1 else 0
-    out = np.empty(n)
-    for i in range(n):
-        out[i] = f_temp_from_enthalpy(pk, h[i * sh], guess[i * sg])
+def temp_from_enthalpy(pk, A):
+    """:func:`f_temp_from_enthalpy` per column; A rows: enthalpy [J/kg], guess [K]. Returns (1, columns)."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = f_temp_from_enthalpy(pk, A[0, c], A[1, c])
     return out
 
 
 # --- tube heat transfer ----------------------------------------------------------------------------
-_RE_LAM = 2300.0
-_RE_TURB = 10000.0
-_NU_LAM = 3.66
-_INV_SPAN = 1.0 / (_RE_TURB - _RE_LAM)
+# Tube-flow regimes. Below Re = 2300 pipe flow is laminar; Dittus–Boelter is stated for
+# Re >= 10 000 (Incropera & DeWitt, Eq. 8.60). In between the Nusselt number is blended linearly in
+# Re from the laminar value to the Dittus–Boelter value at Re = 10 000, a continuous stand-in for
+# the (non-unique) transitional regime.
+RE_LAMINAR_MAX = 2300.0
+RE_TURBULENT_MIN = 10000.0
+# Fully developed laminar flow in a circular tube at uniform wall temperature.
+NU_LAMINAR = 3.66
+_INV_SPAN = 1.0 / (RE_TURBULENT_MIN - RE_LAMINAR_MAX)
+
+
+@_glue
+def dittus_boelter_scalar(re, pr, heating):
+    """Dittus–Boelter Nu = 0.023 Re^0.8 Pr^n; n = 0.4 where the fluid is heated, 0.3 where cooled."""
+    return 0.023 * re ** 0.8 * pr ** (0.4 if heating else 0.3)
 
 
 @_inline
 def nusselt_tube_scalar(re, pr, heating):
-    """``heat_transfer.nusselt_tube`` for one node (continuous laminar/blend/Dittus–Boelter)."""
-    nu_turb = 0.023 * _max_c(re, _RE_TURB) ** 0.8 * pr ** (0.4 if heating else 0.3)
-    blend = _min_c(_max_c((re - _RE_LAM) * _INV_SPAN, 0.0), 1.0)
-    return _NU_LAM + blend * (nu_turb - _NU_LAM)
+    """Tube Nusselt number, continuous in Re: laminar 3.66, a linear blend, then Dittus–Boelter."""
+    nu_turb = dittus_boelter_scalar(_max_c(re, RE_TURBULENT_MIN), pr, heating)
+    blend = _min_c(_max_c((re - RE_LAMINAR_MAX) * _INV_SPAN, 0.0), 1.0)
+    return NU_LAMINAR + blend * (nu_turb - NU_LAMINAR)
+
+
+@_jit
+def tube_nusselt(A):
+    """A rows: Re, Pr, heating (nonzero = wall warmer than fluid). Returns (2, columns): Dittus–Boelter
+    at Re, and the tube correlation."""
+    out = np.empty((2, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = dittus_boelter_scalar(A[0, c], A[1, c], A[2, c] != 0.0)
+        out[1, c] = nusselt_tube_scalar(A[0, c], A[1, c], A[2, c] != 0.0)
+    return out
 
 
 # --- counterflow heat exchanger --------------------------------------------------------------------
+@_glue
+def _film_node(pk, temp, t_wall, p, mdot, re_per_mdot_mu, area_over_d):
+    """One fluid node at its (clamped) temperature: (film h A_i [W/K], density, cp). h from the tube
+    Nusselt number with Re per tube, Pr at the node; "heating" where the wall is warmer than the fluid."""
+    t = _clamp(pk, temp)
+    rho = _density_clamped(pk, t, p)
+    cp = _poly(pk, _O_CP, t)
+    mu = _viscosity_clamped(pk, t)
+    k = _poly(pk, _O_K, t)
+    re = mdot * re_per_mdot_mu / mu
+    pr = cp * mu / k
+    return nusselt_tube_scalar(re, pr, t_wall > temp) * k * area_over_d, rho, cp
+
+
 @_inline
 def _hx_col(x, dx, r0, c, mdot_a_in, t_a_in, mdot_b_in, t_b_in, pa, pb, pka, pkb, n,
             re_per_mdot_mu, area_over_d, wall_cap, vol_a, vol_b, ha, hb, qa, qb, ca, cb):
     """One column of :func:`counterflow_hx`: states x[r0:r0+3N, c] -> dx[r0:r0+3N, c]; returns
     (heat_to_a, heat_to_b, heat_wall_to_a, heat_wall_to_b, stored_energy_rate). ha..cb: scratch (N,)."""
-    mdot_a = _max_c(mdot_a_in, 0.0)
+    mdot_a = _max_c(mdot_a_in, 0.0)   # no flow reversal
     mdot_b = _max_c(mdot_b_in, 0.0)
     for i in range(n):
         tw = x[r0 + 2 * n + i, c]
-        # stream a
         ta = x[r0 + i, c]
-        t = _clamp(pka, ta)
-        rho = _density_clamped(pka, t, pa)
-        cp = _poly(pka, _O_CP, t)
-        mu = _viscosity_clamped(pka, t)
-        k = _poly(pka, _O_K, t)
-        re = mdot_a * re_per_mdot_mu / mu
-        pr = cp * mu / k
-        qa[i] = nusselt_tube_scalar(re, pr, tw > ta) * k * area_over_d * (tw - ta)
-        ca[i] = rho * vol_a * cp
+        g, rho, cp = _film_node(pka, ta, tw, pa, mdot_a, re_per_mdot_mu, area_over_d)
+        qa[i] = g * (tw - ta)                 # wall -> a [W]
+        ca[i] = rho * vol_a * cp              # J/K
         ha[i] = f_enthalpy(pka, ta)
-        # stream b
         tb = x[r0 + n + i, c]
-        t = _clamp(pkb, tb)
-        rho = _density_clamped(pkb, t, pb)
-        cp = _poly(pkb, _O_CP, t)
-        mu = _viscosity_clamped(pkb, t)
-        k = _poly(pkb, _O_K, t)
-        re = mdot_b * re_per_mdot_mu / mu
-        pr = cp * mu / k
-        qb[i] = nusselt_tube_scalar(re, pr, tw > tb) * k * area_over_d * (tw - tb)
+        g, rho, cp = _film_node(pkb, tb, tw, pb, mdot_b, re_per_mdot_mu, area_over_d)
+        qb[i] = g * (tw - tb)
         cb[i] = rho * vol_b * cp
         hb[i] = f_enthalpy(pkb, tb)
     ha_in = f_enthalpy(pka, t_a_in)
@@ -246,6 +341,8 @@ def _hx_col(x, dx, r0, c, mdot_a_in, t_a_in, mdot_b_in, t_b_in, pa, pb, pka, pkb
     sb = 0.0
     sw = 0.0
     for i in range(n):
+        # a enters node 1 and flows to N, b enters node N and flows to 1; mdot (h_up - h_i) telescopes
+        # along the stream, so the heat a stream carries away is exactly mdot (h_out - h_in)
         up_a = ha_in if i == 0 else ha[i - 1]
         up_b = hb_in if i == n - 1 else hb[i + 1]
         trans_a = mdot_a * (up_a - ha[i])
@@ -260,6 +357,7 @@ def _hx_col(x, dx, r0, c, mdot_a_in, t_a_in, mdot_b_in, t_b_in, pa, pb, pka, pkb
         tr_b += trans_b
         wa += qa[i]
         wb += qb[i]
+        # stored energy from the derivatives (not the algebraic identity): the ledger checks the model
         sa += ca[i] * da
         sb += cb[i] * db
         sw += dw
@@ -267,23 +365,15 @@ def _hx_col(x, dx, r0, c, mdot_a_in, t_a_in, mdot_b_in, t_b_in, pa, pb, pka, pkb
 
 
 @_jit
-def counterflow_hx(x, mdot_a_in, t_a_in, mdot_b_in, t_b_in, p_a, p_b, pka, pkb, n,
-                   re_per_mdot_mu, area_over_d, wall_cap, vol_a, vol_b):
-    """N-node counterflow exchanger, all columns: see ``CounterflowHeatExchanger.derivatives``.
+def counterflow_hx(X, A, pka, pkb, n, re_per_mdot_mu, area_over_d, wall_cap, vol_a, vol_b):
+    """N-node counterflow exchanger, every column: see ``CounterflowHeatExchanger.derivatives``.
 
-    ``x`` is (3N, K); every other array input has length 1 (broadcast) or K. Returns
-    (dxdt (3N, K), out (5, K)) with out rows heat_to_a, heat_to_b, heat_wall_to_a, heat_wall_to_b,
-    stored_energy_rate.
+    ``X`` (3N, K) states; A rows mdot_a, T_a_in, mdot_b, T_b_in, p_a, p_b. Returns (dxdt (3N, K),
+    out (5, K)) with out rows heat_to_a, heat_to_b, heat_wall_to_a, heat_wall_to_b, stored_energy_rate.
     """
-    K = x.shape[1]
-    dx = np.empty_like(x)
+    K = X.shape[1]
+    dx = np.empty_like(X)
     out = np.empty((5, K))
-    s_ma = 1 if mdot_a_in.shape[0] > 1 else 0
-    s_ta = 1 if t_a_in.shape[0] > 1 else 0
-    s_mb = 1 if mdot_b_in.shape[0] > 1 else 0
-    s_tb = 1 if t_b_in.shape[0] > 1 else 0
-    s_pa = 1 if p_a.shape[0] > 1 else 0
-    s_pb = 1 if p_b.shape[0] > 1 else 0
     ha = np.empty(n)
     hb = np.empty(n)
     qa = np.empty(n)
@@ -291,9 +381,8 @@ def counterflow_hx(x, mdot_a_in, t_a_in, mdot_b_in, t_b_in, p_a, p_b, pka, pkb, 
     ca = np.empty(n)
     cb = np.empty(n)
     for c in range(K):
-        o0, o1, o2, o3, o4 = _hx_col(x, dx, 0, c, mdot_a_in[c * s_ma], t_a_in[c * s_ta], mdot_b_in[c * s_mb],
-                                     t_b_in[c * s_tb], p_a[c * s_pa], p_b[c * s_pb], pka, pkb, n,
-                                     re_per_mdot_mu, area_over_d, wall_cap, vol_a, vol_b, ha, hb, qa, qb, ca, cb)
+        o0, o1, o2, o3, o4 = _hx_col(X, dx, 0, c, A[0, c], A[1, c], A[2, c], A[3, c], A[4, c], A[5, c], pka, pkb,
+                                     n, re_per_mdot_mu, area_over_d, wall_cap, vol_a, vol_b, ha, hb, qa, qb, ca, cb)
         out[0, c] = o0
         out[1, c] = o1
         out[2, c] = o2
@@ -302,11 +391,25 @@ def counterflow_hx(x, mdot_a_in, t_a_in, mdot_b_in, t_b_in, p_a, p_b, pka, pkb, 
     return dx, out
 
 
+@_jit
+def film_conductances(X, A, pka, pkb, n, re_per_mdot_mu, area_over_d):
+    """Per-node h A_i [W/K] of both streams: rows 0..N-1 stream a, N..2N-1 stream b; A rows mdot_a,
+    mdot_b (clipped at >= 0 as in :func:`_hx_col`)."""
+    out = np.empty((2 * n, X.shape[1]))
+    for c in range(X.shape[1]):
+        mdot_a = _max_c(A[0, c], 0.0)
+        mdot_b = _max_c(A[1, c], 0.0)
+        for i in range(n):
+            tw = X[2 * n + i, c]
+            out[i, c] = _film_node(pka, X[i, c], tw, 0.0, mdot_a, re_per_mdot_mu, area_over_d)[0]
+            out[n + i, c] = _film_node(pkb, X[n + i, c], tw, 0.0, mdot_b, re_per_mdot_mu, area_over_d)[0]
+    return out
+
+
 # --- bilinear map lookup ---------------------------------------------------------------------------
 @_inline
 def _frac_index(grid, v):
-    """Fractional index of v in an increasing grid, clamped to [0, n-1] (as ``np.interp(v, grid,
-    arange(n))``); NaN gives NaN."""
+    """Fractional index of v in an increasing grid, clamped to [0, n-1]; NaN gives NaN."""
     n = grid.shape[0]
     if v != v:
         return v
@@ -319,50 +422,130 @@ def _frac_index(grid, v):
     return slope * (v - grid[j]) + j
 
 
+@_glue
+def _corner(n, f):
+    """Lower corner of the cell at fractional index f on a grid of n points, clamped to [0, n-2]. NaN
+    maps to 0 for the index only: the fraction f - corner stays NaN, so NaN propagates."""
+    return min(int(f), n - 2) if f > 0.0 else 0
+
+
+@_glue
+def _blend(zflat, r, nx, ny, fi, fj):
+    """Bilinear value of output row r of ``zflat`` (nx·ny grid) at fractional grid indices (fi, fj)
+    (from :func:`_frac_index`, so clamped to the grid). The grid sizes come in as integers: a grid
+    array passed to an inlined helper costs reference counting on every call."""
+    i = _corner(nx, fi)
+    j = _corner(ny, fj)
+    fx = fi - i
+    fy = fj - j
+    k = i * ny + j
+    return ((zflat[r, k] * (1 - fx) + zflat[r, k + ny] * fx) * (1 - fy)
+            + (zflat[r, k + 1] * (1 - fx) + zflat[r, k + ny + 1] * fx) * fy)
+
+
 @_jit
-def bilinear_map(gx, gy, zflat, xq, yq):
-    """Bilinear interpolation of every row of ``zflat`` (outputs × nx·ny) at (xq, yq), clamped to
-    the grid; xq, yq have length 1 or K. Returns (outputs, K). Same arithmetic as ``Map2D``."""
-    nx = gx.shape[0]
-    ny = gy.shape[0]
-    K = max(xq.shape[0], yq.shape[0])
-    sx = 1 if xq.shape[0] > 1 else 0
-    sy = 1 if yq.shape[0] > 1 else 0
-    m = zflat.shape[0]
-    out = np.empty((m, K))
-    for c in range(K):
-        fi = _frac_index(gx, xq[c * sx])
-        fj = _frac_index(gy, yq[c * sy])
-        # NaN maps to cell 0 for the index only: fx/fy stay NaN, so NaN propagates
-        i = min(int(fi), nx - 2) if fi > 0.0 else 0
-        j = min(int(fj), ny - 2) if fj > 0.0 else 0
-        fx = fi - i
-        fy = fj - j
-        k = i * ny + j
-        for r in range(m):
-            out[r, c] = ((zflat[r, k] * (1 - fx) + zflat[r, k + ny] * fx) * (1 - fy)
-                         + (zflat[r, k + 1] * (1 - fx) + zflat[r, k + ny + 1] * fx) * fy)
+def bilinear_map(gx, gy, zflat, A):
+    """Bilinear interpolation of every row of ``zflat`` (outputs × nx·ny) at (A[0], A[1]), clamped to
+    the grid. Returns (outputs, columns)."""
+    out = np.empty((zflat.shape[0], A.shape[1]))
+    for c in range(A.shape[1]):
+        fi = _frac_index(gx, A[0, c])
+        fj = _frac_index(gy, A[1, c])
+        for r in range(zflat.shape[0]):
+            out[r, c] = _blend(zflat, r, gx.shape[0], gy.shape[0], fi, fj)
     return out
 
 
-def as_columns(*args):
-    """Broadcast arguments to one shape and flatten each to a contiguous 1-D float64 array
-    (length 1 where the argument is a scalar). Returns (shape, arrays)."""
-    shapes = [np.shape(a) for a in args]
-    shape = shapes[0] if all(s == shapes[0] for s in shapes) else np.broadcast_shapes(*shapes)
-    size = 1
-    for d in shape:
-        size *= d
-    out = []
-    for a, s in zip(args, shapes):
-        a = np.asarray(a, dtype=np.float64)
-        if a.size == 1:
-            out.append(a.reshape(1))
-        elif s == shape:
-            out.append(np.ascontiguousarray(a).reshape(-1))
-        else:
-            out.append(np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1))
-    return shape, out
+@_inline
+def map2_scalar(gx, gy, zflat, xv, yv):
+    """Two-output bilinear lookup at one point (as :func:`bilinear_map`)."""
+    fi = _frac_index(gx, xv)
+    fj = _frac_index(gy, yv)
+    nx = gx.shape[0]
+    ny = gy.shape[0]
+    return _blend(zflat, 0, nx, ny, fi, fj), _blend(zflat, 1, nx, ny, fi, fj)
+
+
+# --- liquid loops: map pump, lumped exchange -------------------------------------------------------
+@_glue
+def _pump_flow(gx, gy, zflat, speed, pr):
+    """Mass flow [kg/s] of a map pump at speed fraction ``speed`` and pressure ratio ``pr`` (>= 0)."""
+    return _max_c(_blend(zflat, 0, gx.shape[0], gy.shape[0], _frac_index(gx, speed), _frac_index(gy, pr)), 0.0)
+
+
+@_glue
+def _hydraulic_power(mdot, pr, p_in, rho):
+    """Hydraulic power [W] of a pump: ṁ Δp / ρ with Δp = p_in (PR − 1)."""
+    return mdot * p_in * (pr - 1.0) / rho
+
+
+@_glue
+def _pump_outlet_temp(pk, t, shaft, mdot):
+    """Temperature [K] of the liquid leaving a pump: all shaft power ends up as heat in the liquid
+    (the efficiency loss, and the hydraulic work when the pressure is throttled back down)."""
+    h_out = f_enthalpy(pk, t) + shaft / _max_c(mdot, 1e-9)
+    return f_temp_from_enthalpy(pk, h_out, t)
+
+
+@_inline
+def _map_pump_col(gx, gy, zflat, pk, t, speed, pr, p_in, eta):
+    """One point of :func:`map_pump`: (mdot, hydraulic power, shaft power, outlet temperature)."""
+    # single-valued pieces: numba does not optimise tuple-returning helpers away in this hot path
+    mdot = _pump_flow(gx, gy, zflat, speed, pr)
+    w_hyd = _hydraulic_power(mdot, pr, p_in, f_density(pk, t, 0.0))
+    shaft = w_hyd / eta
+    return mdot, w_hyd, shaft, _pump_outlet_temp(pk, t, shaft, mdot)
+
+
+@_jit
+def pump(gx, gy, zflat, A):
+    """Quasi-steady map pump per column (``thermal.pump``); A rows speed, pressure ratio, inlet
+    pressure, density, efficiency. Returns (3, columns): mdot, hydraulic power, shaft power =
+    hydraulic / efficiency."""
+    out = np.empty((3, A.shape[1]))
+    for c in range(A.shape[1]):
+        mdot = _pump_flow(gx, gy, zflat, A[0, c], A[1, c])
+        out[0, c] = mdot
+        out[1, c] = _hydraulic_power(mdot, A[1, c], A[2, c], A[3, c])
+        out[2, c] = out[1, c] / A[4, c]
+    return out
+
+
+@_jit
+def map_pump(gx, gy, zflat, pk, A, pr, p_in, eta):
+    """``tms.PumpSpec`` for the built-in map pump; A rows liquid temperature, speed. Returns
+    (4, columns): mdot, hydraulic power, shaft power, outlet temperature."""
+    out = np.empty((4, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c], out[1, c], out[2, c], out[3, c] = _map_pump_col(gx, gy, zflat, pk, A[0, c], A[1, c], pr, p_in,
+                                                                   eta)
+    return out
+
+
+@_jit
+def pump_outlet_temp(pk, A):
+    """:func:`_pump_outlet_temp` per column; A rows inlet temperature, shaft power, mass flow."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = _pump_outlet_temp(pk, A[0, c], A[1, c], A[2, c])
+    return out
+
+
+@_glue
+def effectiveness_exchange_scalar(ua, mdot, cp, t_node, t_in):
+    """Heat [W] from a lumped isothermal node to a stream passing it: ε ṁ c (T_node − T_in) with
+    ε = 1 − exp(−UA/(ṁ c)) (an exchanger whose other side is at a uniform temperature)."""
+    cc = _max_c(mdot * cp, 1e-9)
+    return (1.0 - np.exp(-ua / cc)) * cc * (t_node - t_in)
+
+
+@_jit
+def effectiveness_exchange(A):
+    """:func:`effectiveness_exchange_scalar` per column; A rows UA, mdot, cp, T_node, T_in."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = effectiveness_exchange_scalar(A[0, c], A[1, c], A[2, c], A[3, c], A[4, c])
+    return out
 
 
 # --- turbofan cycle --------------------------------------------------------------------------------
@@ -373,35 +556,64 @@ def as_columns(*args):
 N_ENGINE_OUT = 25
 
 
+@_glue
+def _ram(m0, g):
+    """Total-to-static temperature ratio of the free stream, 1 + (γ-1)/2 M²."""
+    return 1.0 + 0.5 * (g - 1.0) * m0 * m0
+
+
+@_glue
+def _inlet_recovery(m0, recovery_max):
+    """Inlet total-pressure recovery Pt2/Pt0: MIL-E-5008B, 1 - 0.075 (M0 - 1)**1.35 above Mach 1,
+    times ``recovery_max``."""
+    excess = _max_c(m0 - 1.0, 0.0)
+    return recovery_max * (1.0 - 0.075 * excess ** 1.35)
+
+
+@_glue
+def _fan_face(t0, pa, m0, d):
+    """Adiabatic inlet: (Tt2, Pt2, flight speed V0, sqrt(theta2), delta2)."""
+    g = d[_D_G]
+    ram = _ram(m0, g)
+    Tt2 = t0 * ram
+    Pt2 = pa * ram ** (g / (g - 1.0)) * _inlet_recovery(m0, d[_D_RMAX])
+    V0 = m0 * np.sqrt((g - 1.0) * d[_D_CP] * t0)   # sqrt(gamma R T0)
+    return Tt2, Pt2, V0, np.sqrt(Tt2 / d[_D_TSL]), Pt2 / d[_D_PSL]
+
+
 @_inline
 def _conv_nozzle(mdot, Tt, Pt, p0, g, cp, cv):
+    """Gross thrust of a convergent nozzle, choked or not, with the pressure thrust: the nozzle
+    pressure ratio is capped at the critical one, above it the under-expansion adds
+    ``mdot V9 (1 - NPR_crit/NPR) / gamma``; NPR < 1 is a dead jet."""
     npr = _max_c(Pt / p0, 1.0)
     npr_exit = _min_c(npr, (0.5 * (g + 1.0)) ** (g / (g - 1.0)))
     v_exit = np.sqrt(2.0 * cp * Tt * (1.0 - npr_exit ** (-(g - 1.0) / g)))
     return mdot * v_exit * (cv + (1.0 - npr_exit / npr) / g)
 
 
+@_glue
+def _expanded_nozzle(mdot, Tt, Pt, p0, g, cp, cv):
+    """Gross thrust of a variable convergent-divergent nozzle expanded to ambient pressure."""
+    npr = _max_c(Pt / p0, 1.0)
+    return mdot * cv * np.sqrt(2.0 * cp * Tt * (1.0 - npr ** (-(g - 1.0) / g)))
+
+
 @_inline
 def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
     """One column of :func:`turbofan_cycle` (scalar inputs), written to ``out[:, c]``."""
     g, cp, gt, cpt = d[_D_G], d[_D_CP], d[_D_GT], d[_D_CPT]
-    # flight: fan-face totals
-    ram = 1.0 + 0.5 * (g - 1.0) * m0 * m0
-    Tt2 = t0 * ram
-    excess = _max_c(m0 - 1.0, 0.0)
-    Pt2 = pa * ram ** (g / (g - 1.0)) * (d[_D_RMAX] * (1.0 - 0.075 * excess ** 1.35))
-    V0 = m0 * np.sqrt((g - 1.0) * cp * t0)
-    sqrt_theta2 = np.sqrt(Tt2 / d[_D_TSL])
-    delta2 = Pt2 / d[_D_PSL]
-    # cycle
-    Nc = _max_c(N, 1e-3) / sqrt_theta2
+    Tt2, Pt2, V0, sqrt_theta2, delta2 = _fan_face(t0, pa, m0, d)
+    Nc = _max_c(N, 1e-3) / sqrt_theta2           # guard: N -> 0 is no engine
     NLc = Nc ** d[_D_KLP]
     W2 = w2c * NLc ** d[_D_A] * delta2 / sqrt_theta2
     bpr = d[_D_BPR] * Nc ** (-d[_D_C])
     W_core = W2 / (1.0 + bpr)
     W_bypass = W2 - W_core
+    # polytropic efficiencies fall off away from design corrected speed (per spool)
     eff_lp = 1.0 - d[_D_FALL] * (1.0 - NLc) ** 2
     eff_hp = 1.0 - d[_D_FALL] * (1.0 - Nc) ** 2
+    # Euler work: temperature rise ~ blade speed squared along the operating line
     tau_f = 1.0 + (d[_D_TAUF] - 1.0) * NLc * NLc
     Tt13 = Tt2 * tau_f
     ex_c = g / (g - 1.0)
@@ -409,11 +621,13 @@ def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
     tau_hpc = 1.0 + d[_D_HPCRISE] * Nc * Nc / tau_f
     Tt3 = Tt13 * tau_hpc
     Pt3 = Pt13 * tau_hpc ** (ex_c * d[_D_EHPC] * eff_hp)
+    # burner: the operating line fixes Tt4; energy balance gives the fuel-air ratio
     Tt4 = Tt2 * d[_D_TT4R] * Nc ** d[_D_B]
     f = (cpt * Tt4 - cp * Tt3) / (d[_D_ETAB] * d[_D_LHV] - cpt * Tt4)
-    W_burner = W_core - bleed
+    W_burner = W_core - bleed                    # bleed leaves at compressor discharge
     wf = f * W_burner
     W4 = W_burner + wf
+    # turbines: HPT drives the HPC and the offtake, LPT drives the fan (total flow, Tt2 -> Tt13)
     per_K = 1.0 / (d[_D_ETAM] * W4 * cpt)
     Tt45 = Tt4 - (W_core * cp * (Tt3 - Tt13) + power) * per_K
     Tt5 = Tt45 - W2 * cp * (Tt13 - Tt2) * per_K
@@ -423,21 +637,20 @@ def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
     Pt5 = Pt3 * d[_D_PIB] * pi_hpt * pi_lpt
     Cv = d[_D_CV]
     if d[_D_MIXED] != 0.0:
+        # ideal enthalpy mixing; total pressure mass-averaged times the mixer loss
         W6 = W4 + W_bypass
         cpW = W4 * cpt + W_bypass * cp
         cp6 = cpW / W6
         R6 = (W4 * cpt * (gt - 1.0) / gt + W_bypass * cp * (g - 1.0) / g) / W6
         Tt6 = (W4 * cpt * Tt5 + W_bypass * cp * Tt13) / cpW
         Pt6 = d[_D_PIMIX] * (W4 * Pt5 + W_bypass * Pt13) / W6
-        g6 = cp6 / (cp6 - R6)
-        npr6 = _max_c(Pt6 / pa, 1.0)
-        F_gross = W6 * Cv * np.sqrt(2.0 * cp6 * Tt6 * (1.0 - npr6 ** (-(g6 - 1.0) / g6)))
+        F_gross = _expanded_nozzle(W6, Tt6, Pt6, pa, cp6 / (cp6 - R6), cp6, Cv)
         npr = Pt6 / pa
     else:
         F_gross = (_conv_nozzle(W4, Tt5, Pt5, pa, gt, cpt, Cv)
                    + _conv_nozzle(W_bypass, Tt13, Pt13, pa, g, cp, Cv))
         npr = Pt5 / pa
-    Fn = F_gross - W2 * V0
+    Fn = F_gross - W2 * V0                       # overboard bleed leaves with ~no axial momentum
     out[0, c] = Fn
     out[1, c] = _max_c(Fn, 0.0)
     out[2, c] = wf
@@ -461,6 +674,7 @@ def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
     out[20, c] = Pt13 / pa
     out[21, c] = Tt13
     out[22, c] = Tt3
+    # bearing station temperatures: buffer air plus a fraction of the gap to the local gas path
     out[23, c] = Tt3 + d[_D_XH] * (Tt45 - Tt3)
     out[24, c] = Tt13 + d[_D_XL] * (Tt5 - Tt13)
 
@@ -471,77 +685,165 @@ def _cycle_col(N, t0, pa, m0, w2c, bleed, power, d, out, c):
 
 @_inline
 def _spool_limits_col(t0, m0, d, e):
-    """(idle, max) physical spool speed at ambient temperature t0 and Mach m0, the equations of
-    ``engine.idle_spool_speed`` / ``engine.max_spool_speed``; NaN propagates."""
+    """(idle, max) physical spool speed at ambient temperature t0 and Mach m0 (``engine.idle_spool_speed``
+    / ``engine.max_spool_speed``); NaN propagates."""
     frac = _min_c(_max_c(m0 / e[_E_FIMACH], 0.0), 1.0)
     n_idle = e[_E_IDLE] - (e[_E_IDLE] - e[_E_FIDLE]) * frac
-    tt2 = t0 * (1.0 + 0.5 * (d[_D_G] - 1.0) * m0 * m0)
+    tt2 = t0 * _ram(m0, d[_D_G])
     nc_tt4 = (e[_E_TT4MAX] / (tt2 * d[_D_TT4R])) ** (1.0 / d[_D_B])
     n_max = _min_c(_min_c(nc_tt4, e[_E_MAXNC]) * np.sqrt(tt2 / d[_D_TSL]), e[_E_MAXN])
     return n_idle, _max_c(n_max, n_idle)
 
 
 @_jit
-def spool_limits(T0, M0, d, e):
-    """:func:`_spool_limits_col` on 1-D inputs (length 1 or K): returns (2, K), idle then max."""
-    K = max(T0.shape[0], M0.shape[0])
-    sT = 1 if T0.shape[0] > 1 else 0
-    sM = 1 if M0.shape[0] > 1 else 0
-    out = np.empty((2, K))
-    for c in range(K):
-        out[0, c], out[1, c] = _spool_limits_col(T0[c * sT], M0[c * sM], d, e)
+def spool_limits(A, d, e):
+    """:func:`_spool_limits_col` per column; A rows T0, M0. Returns (2, columns), idle then max."""
+    out = np.empty((2, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c], out[1, c] = _spool_limits_col(A[0, c], A[1, c], d, e)
     return out
 
 
 @_jit
-def turbofan_cycle(N, T0, p0, M0, w2c, bleed, power, d):
-    """``engine._cycle`` on 1-D inputs (length 1 or K): returns (25, K) in EngineState field order."""
-    K = max(N.shape[0], T0.shape[0], p0.shape[0], M0.shape[0], bleed.shape[0], power.shape[0])
-    sN = 1 if N.shape[0] > 1 else 0
-    sT = 1 if T0.shape[0] > 1 else 0
-    sp = 1 if p0.shape[0] > 1 else 0
-    sM = 1 if M0.shape[0] > 1 else 0
-    sb = 1 if bleed.shape[0] > 1 else 0
-    sw = 1 if power.shape[0] > 1 else 0
-    out = np.empty((N_ENGINE_OUT, K))
-    for c in range(K):
-        _cycle_col(N[c * sN], T0[c * sT], p0[c * sp], M0[c * sM], w2c, bleed[c * sb], power[c * sw], d, out, c)
+def turbofan_cycle(A, w2c, d):
+    """``engine._cycle`` per column; A rows N, T0, p0, M0, bleed, power. Returns (25, columns) in
+    EngineState field order."""
+    out = np.empty((N_ENGINE_OUT, A.shape[1]))
+    for c in range(A.shape[1]):
+        _cycle_col(A[0, c], A[1, c], A[2, c], A[3, c], w2c, A[4, c], A[5, c], d, out, c)
     return out
 
 
-# --- scalar building blocks for the IPP kernel (same formulas as control / turbomachinery) ---------
+@_jit
+def inlet_recovery(A):
+    """:func:`_inlet_recovery` per column; A rows Mach, maximum recovery."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = _inlet_recovery(A[0, c], A[1, c])
+    return out
+
+
+@_jit
+def nozzle_gross_thrust(A, expanded):
+    """:func:`_expanded_nozzle` (``expanded``) or :func:`_conv_nozzle` per column; A rows mdot, Tt,
+    Pt, p_amb, gamma, cp, velocity coefficient."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        a = A[:, c]
+        if expanded:
+            out[0, c] = _expanded_nozzle(a[0], a[1], a[2], a[3], a[4], a[5], a[6])
+        else:
+            out[0, c] = _conv_nozzle(a[0], a[1], a[2], a[3], a[4], a[5], a[6])
+    return out
+
+
 @_inline
-def pi_scalar(error, integ, kp, ki, lo, hi):
-    """``control.pi_controller`` with the default tracking time, for one value: (u, dI/dt)."""
+def _ssff_col(N, t0, pa, m0, w2c, bleed, d):
+    """One point of :func:`steady_fuel_flow`: (fuel flow, d fuel flow / d N). Only the part of the
+    cycle that sets the fuel flow (core airflow, Tt3, Tt4, burner balance), differentiated by hand."""
+    cp, cpt = d[_D_CP], d[_D_CPT]
+    a, b, cc, k = d[_D_A], d[_D_B], d[_D_C], d[_D_KLP]
+    Tt2, _, _, sqrt_theta2, delta2 = _fan_face(t0, pa, m0, d)
+    Nc = _max_c(N, 1e-3) / sqrt_theta2
+    bpr = d[_D_BPR] * Nc ** (-cc)
+    W_core = w2c * Nc ** (k * a) * delta2 / (sqrt_theta2 * (1.0 + bpr))
+    dW_core = W_core * (k * a + cc * bpr / (1.0 + bpr)) / Nc
+    # Tt3/Tt2 = tau_f + B Nc**2 with tau_f = 1 + A Nc**(2k)
+    A = d[_D_TAUF] - 1.0
+    B = d[_D_HPCRISE]
+    A_Nc2k = A * Nc ** (2.0 * k)
+    B_Nc2 = B * Nc * Nc
+    Tt3 = Tt2 * (1.0 + A_Nc2k + B_Nc2)
+    dTt3 = Tt2 * 2.0 * (k * A_Nc2k + B_Nc2) / Nc
+    Tt4 = Tt2 * d[_D_TT4R] * Nc ** b
+    dTt4 = b * Tt4 / Nc
+    den = d[_D_ETAB] * d[_D_LHV] - cpt * Tt4
+    f = (cpt * Tt4 - cp * Tt3) / den
+    df = (cpt * dTt4 * (1.0 + f) - cp * dTt3) / den
+    W_burner = W_core - bleed
+    return f * W_burner, (df * W_burner + f * dW_core) / sqrt_theta2
+
+
+@_jit
+def steady_fuel_flow(A, w2c, d):
+    """``engine.steady_fuel_flow_and_slope`` per column; A rows N, T0, p0, M0, bleed. Returns (2, columns)."""
+    out = np.empty((2, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c], out[1, c] = _ssff_col(A[0, c], A[1, c], A[2, c], A[3, c], w2c, A[4, c], d)
+    return out
+
+
+# --- control ---------------------------------------------------------------------------------------
+@_glue
+def _pi_rate(error, raw, u, kp, ki, tracking_time):
+    """dI/dt of :func:`pi_tracking_scalar` (the integrator rate alone: a single value, which numba
+    inlines cheaply, unlike a returned tuple)."""
+    if tracking_time > 0.0:
+        return ki * error + (u - raw) / tracking_time
+    if ki == 0:
+        return 0.0 * raw
+    tt = kp / ki if kp > 0 else 1.0
+    return ki * error + (u - raw) / tt
+
+
+@_inline
+def pi_tracking_scalar(error, integ, kp, ki, lo, hi, tracking_time):
+    """PI with output saturation and back-calculation anti-windup: ``raw = kp e + I``,
+    ``u = clip(raw, lo, hi)``, ``dI/dt = ki e + (u - raw) / T_t``; returns (u, dI/dt).
+
+    ``tracking_time`` <= 0 selects the default T_t: the integral time kp/ki (1 s for kp = 0), and with
+    ki = 0 (pure P control) the integrator stays put."""
     raw = kp * error + integ
     u = _min_c(_max_c(raw, lo), hi)
-    if ki == 0:
-        return u, 0.0 * raw
-    tt = kp / ki if kp > 0 else 1.0
-    return u, ki * error + (u - raw) / tt
+    return u, _pi_rate(error, raw, u, kp, ki, tracking_time)
 
 
+@_inline
+def pi_scalar(error, integ, kp, ki, lo, hi):
+    """:func:`pi_tracking_scalar` with the default tracking time."""
+    raw = kp * error + integ
+    u = _min_c(_max_c(raw, lo), hi)
+    return u, _pi_rate(error, raw, u, kp, ki, 0.0)
+
+
+@_jit
+def pi_control(A, kp, ki, tracking_time):
+    """:func:`pi_tracking_scalar` per column; A rows error, integrator, lower, upper limit. Returns
+    (2, columns): output, integrator rate."""
+    out = np.empty((2, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c], out[1, c] = pi_tracking_scalar(A[0, c], A[1, c], kp, ki, A[2, c], A[3, c], tracking_time)
+    return out
+
+
+# --- IPP gas path: valve, plenum, map turbomachines, shaft -----------------------------------------
 _GAM = GAMMA_AIR
 _KGAM = (_GAM - 1.0) / _GAM
 _R_AIR = R_AIR_J_KG_K
-_PSI_CHOKED = np.sqrt(_GAM) * (2.0 / (_GAM + 1.0)) ** ((_GAM + 1.0) / (2.0 * (_GAM - 1.0)))
-_PR_CRIT = (2.0 / (_GAM + 1.0)) ** (_GAM / (_GAM - 1.0))
-_PR_LIN = 0.999
+# choked flow function sqrt(γ) (2/(γ+1))^((γ+1)/(2(γ−1))) and critical pressure ratio
+PSI_CHOKED = np.sqrt(_GAM) * (2.0 / (_GAM + 1.0)) ** ((_GAM + 1.0) / (2.0 * (_GAM - 1.0)))
+PR_CRITICAL = (2.0 / (_GAM + 1.0)) ** (_GAM / (_GAM - 1.0))
+PR_LINEAR = 0.999  # above this downstream/upstream ratio the flow function is linearised
 
 
 @_inline
 def psi_scalar(pr):
-    p = _min_c(_max_c(pr, _PR_CRIT), _PR_LIN)
+    """Compressible flow function of downstream/upstream pressure ratio in [0, 1]: choked below the
+    critical ratio; linear in Δp within 0.1 % of equal pressures (→ 0 at pr = 1, continuous), so the
+    Jacobian stays finite at zero flow."""
+    p = _min_c(_max_c(pr, PR_CRITICAL), PR_LINEAR)
     sub = np.sqrt(2.0 / (_GAM - 1.0) * _GAM * (p ** (2.0 / _GAM) - p ** ((_GAM + 1.0) / _GAM)))
-    if pr > _PR_LIN:
-        return sub * (1.0 - _min_c(_max_c(pr, _PR_CRIT), 1.0)) / (1.0 - _PR_LIN)
-    if pr < _PR_CRIT:
-        return _PSI_CHOKED
+    if pr > PR_LINEAR:
+        return sub * (1.0 - _min_c(_max_c(pr, PR_CRITICAL), 1.0)) / (1.0 - PR_LINEAR)
+    if pr < PR_CRITICAL:
+        return PSI_CHOKED
     return sub
 
 
 @_inline
 def orifice_scalar(area, p_up, t_up, p_down):
+    """Signed mass flow [kg/s] through an orifice of effective area ``Cd·A`` [m²]: isentropic nozzle
+    flow from the higher to the lower pressure [Pa], at the upstream temperature [K]."""
     fwd = p_up >= p_down
     p_hi = p_up if fwd else p_down
     p_lo = p_down if fwd else p_up
@@ -549,55 +851,116 @@ def orifice_scalar(area, p_up, t_up, p_down):
     return mdot if fwd else -mdot
 
 
-@_inline
-def map2_scalar(gx, gy, zflat, xv, yv):
-    """Two-output bilinear lookup at one point (as :func:`bilinear_map`)."""
-    nx = gx.shape[0]
-    ny = gy.shape[0]
-    fi = _frac_index(gx, xv)
-    fj = _frac_index(gy, yv)
-    i = min(int(fi), nx - 2) if fi > 0.0 else 0
-    j = min(int(fj), ny - 2) if fj > 0.0 else 0
-    fx = fi - i
-    fy = fj - j
-    k = i * ny + j
-    v0 = ((zflat[0, k] * (1 - fx) + zflat[0, k + ny] * fx) * (1 - fy)
-          + (zflat[0, k + 1] * (1 - fx) + zflat[0, k + ny + 1] * fx) * fy)
-    v1 = ((zflat[1, k] * (1 - fx) + zflat[1, k + ny] * fx) * (1 - fy)
-          + (zflat[1, k + 1] * (1 - fx) + zflat[1, k + ny + 1] * fx) * fy)
-    return v0, v1
+@_glue
+def plenum_rate_scalar(temp, volume, mdot_in, mdot_out):
+    """Isothermal plenum: dp/dt = (R T / V)(ṁ_in − ṁ_out) [Pa/s]."""
+    return _R_AIR * temp / volume * (mdot_in - mdot_out)
 
 
 _T_SL = T_SL_K
 _P_SL = P_SL_PA
 
 
+@_glue
+def _corrected_speed(w, t_in):
+    """Corrected speed w / √θ, θ = T_in / 288.15 K."""
+    return w / np.sqrt(t_in / _T_SL)
+
+
+@_glue
+def _mass_flow(wc, t_in, p_in):
+    """Mass flow [kg/s] from the map's corrected flow (>= 0): ṁ = ṁ_c δ / √θ."""
+    return _max_c(wc, 0.0) * (p_in / _P_SL / np.sqrt(t_in / _T_SL))
+
+
+@_inline
+def _turbine_col(gx, gy, z, w, t_in, p_in, p_out, cp):
+    """Map turbine at PR = p_in/p_out >= 1 (no flow without a pressure drop); exit temperature from the
+    efficiency. (mdot, eta, t_out, power delivered)."""
+    pr = _max_c(p_in / p_out, 1.0)
+    wc, eta = map2_scalar(gx, gy, z, _corrected_speed(w, t_in), pr)
+    mdot = _mass_flow(wc, t_in, p_in)
+    t_out = t_in * (1.0 - eta * (1.0 - pr ** -_KGAM))
+    return mdot, eta, t_out, mdot * cp * (t_in - t_out)
+
+
+@_inline
+def _compressor_col(gx, gy, z, w, t_in, p_in, p_out, cp):
+    """Map compressor at PR = p_out/p_in >= 1; exit temperature from the isentropic rise over the
+    efficiency; power = ṁ c_p ΔT. (mdot, eta, t_out, power absorbed)."""
+    pr = _max_c(p_out / p_in, 1.0)
+    wc, eta = map2_scalar(gx, gy, z, _corrected_speed(w, t_in), pr)
+    mdot = _mass_flow(wc, t_in, p_in)
+    t_out = t_in * (1.0 + (pr ** _KGAM - 1.0) / eta)
+    return mdot, eta, t_out, mdot * cp * (t_out - t_in)
+
+
 @_inline
 def turbine_scalar(gx, gy, z, w, t_in, p_in, p_out, cp):
-    """(mdot, t_out, power) of ``turbomachinery.turbine``."""
-    theta = t_in / _T_SL
-    sq = np.sqrt(theta)
-    nc = w / sq
-    flow_scale = p_in / _P_SL / sq
-    pr = _max_c(p_in / p_out, 1.0)
-    wc, eta = map2_scalar(gx, gy, z, nc, pr)
-    mdot = _max_c(wc, 0.0) * flow_scale
-    t_out = t_in * (1.0 - eta * (1.0 - pr ** -_KGAM))
-    return mdot, t_out, mdot * cp * (t_in - t_out)
+    """(mdot, t_out, power) of :func:`_turbine_col`."""
+    mdot, _, t_out, power = _turbine_col(gx, gy, z, w, t_in, p_in, p_out, cp)
+    return mdot, t_out, power
 
 
 @_inline
 def compressor_scalar(gx, gy, z, w, t_in, p_in, p_out, cp):
-    """(mdot, t_out, power) of ``turbomachinery.compressor``."""
-    theta = t_in / _T_SL
-    sq = np.sqrt(theta)
-    nc = w / sq
-    flow_scale = p_in / _P_SL / sq
-    pr = _max_c(p_out / p_in, 1.0)
-    wc, eta = map2_scalar(gx, gy, z, nc, pr)
-    mdot = _max_c(wc, 0.0) * flow_scale
-    t_out = t_in * (1.0 + (pr ** _KGAM - 1.0) / eta)
-    return mdot, t_out, mdot * cp * (t_out - t_in)
+    """(mdot, t_out, power) of :func:`_compressor_col`."""
+    mdot, _, t_out, power = _compressor_col(gx, gy, z, w, t_in, p_in, p_out, cp)
+    return mdot, t_out, power
+
+
+@_glue
+def shaft_rate_scalar(w, inertia, p_net, w_min):
+    """J ω dω/dt = P_net [rad/s²]; below ``w_min`` the division uses that speed (spin-up from rest is
+    outside the model) and the shaft cannot decelerate further."""
+    rate = p_net / (inertia * _max_c(w, w_min))
+    return 0.0 if (w <= w_min and rate < 0.0) else rate
+
+
+@_glue
+def windage_scalar(w, loss_at_design, w_design):
+    """Bearing and windage loss of a shaft [W], ∝ ω² (viscous drag torque ∝ ω)."""
+    r = w / w_design
+    return loss_at_design * r * r
+
+
+@_jit
+def turbomachine(gx, gy, z, A, is_turbine):
+    """:func:`_turbine_col` or :func:`_compressor_col` per column; A rows speed, T_in, p_in, p_out,
+    cp. Returns (4, columns): mdot, efficiency, T_out, power."""
+    out = np.empty((4, A.shape[1]))
+    for c in range(A.shape[1]):
+        a = A[:, c]
+        if is_turbine:
+            out[0, c], out[1, c], out[2, c], out[3, c] = _turbine_col(gx, gy, z, a[0], a[1], a[2], a[3], a[4])
+        else:
+            out[0, c], out[1, c], out[2, c], out[3, c] = _compressor_col(gx, gy, z, a[0], a[1], a[2], a[3], a[4])
+    return out
+
+
+# codes of gas_path
+PSI, ORIFICE, PLENUM, SHAFT, WINDAGE = range(5)
+
+
+@_jit
+def gas_path(which, A):
+    """One of the elementwise gas-path functions per column (code PSI: A row pr; ORIFICE: area, p_up,
+    T_up, p_down; PLENUM: T, V, mdot_in, mdot_out; SHAFT: speed, inertia, net power, minimum speed;
+    WINDAGE: speed, loss at design, design speed). Returns (1, columns)."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        a = A[:, c]
+        if which == PSI:
+            out[0, c] = psi_scalar(a[0])
+        elif which == ORIFICE:
+            out[0, c] = orifice_scalar(a[0], a[1], a[2], a[3])
+        elif which == PLENUM:
+            out[0, c] = plenum_rate_scalar(a[0], a[1], a[2], a[3])
+        elif which == SHAFT:
+            out[0, c] = shaft_rate_scalar(a[0], a[1], a[2], a[3])
+        else:
+            out[0, c] = windage_scalar(a[0], a[1], a[2])
+    return out
 
 
 # IPP parameter vector layout (tms.IntegratedPowerPackage._kernel_params)
@@ -610,7 +973,7 @@ N_IPP_OUT = 20
 def _ipp_col(x, dx, r0, c, p0, t3, p3, lca, t_h, bypass, load_air, t_ret, pm, pkair,
              pt_x, pt_y, pt_z, cc_x, cc_y, cc_z, ct_x, ct_y, ct_z, o):
     """One column of :func:`ipp_derivatives`: states x[r0:r0+10, c] -> dx[r0:r0+10, c], outputs to
-    the 1-D ``o`` (N_IPP_OUT)."""
+    the 1-D ``o`` (N_IPP_OUT; rows listed in ``tms.IntegratedPowerPackage.derivatives``)."""
     cp = pm[_I_CP]
     g = _GAM
     w = x[r0 + 0, c]
@@ -620,40 +983,39 @@ def _ipp_col(x, dx, r0, c, p0, t3, p3, lca, t_h, bypass, load_air, t_ret, pm, pk
     p_lo = x[r0 + 4, c]
     t_lo = x[r0 + 5, c]
     t_cab = x[r0 + 6, c]
-    T3 = t3
-    P3 = p3
+    # cascade control: LCA temperature -> speed demand -> PT flow demand -> valve
     w_dem, d_itemp = pi_scalar(lca - pm[_I_SET], x[r0 + 7, c], pm[_I_KPT], pm[_I_KIT], pm[_I_WMIN], pm[_I_WMAX])
     m_dem, d_ispeed = pi_scalar(w_dem - w, x[r0 + 8, c], pm[_I_KPS], pm[_I_KIS], 0.0, pm[_I_FMAX])
-    pt_m, pt_t, pt_p = turbine_scalar(pt_x, pt_y, pt_z, w, T3, p1, p2, cp)
+    # bleed side: valve, power turbine, exhaust
+    pt_m, _, pt_t, pt_p = _turbine_col(pt_x, pt_y, pt_z, w, t3, p1, p2, cp)
     valve, d_iflow = pi_scalar(m_dem - pt_m, x[r0 + 9, c], pm[_I_KPF], pm[_I_KIF], 0.0, 1.0)
-    m_valve = orifice_scalar(valve * pm[_I_VAREA], P3, T3, p1)
+    m_valve = orifice_scalar(valve * pm[_I_VAREA], p3, t3, p1)
     m_exh = orifice_scalar(pm[_I_EAREA], p2, pt_t, p0)
-    dp1 = _R_AIR * T3 / pm[_I_VPTIN] * (m_valve - pt_m)
-    dp2 = _R_AIR * pt_t / pm[_I_VPTOUT] * (pt_m - m_exh)
-    cc_m, cc_t, _ = compressor_scalar(cc_x, cc_y, cc_z, w, t_lo, p_lo, p_hi, cp)
-    th = t_h
-    m_loop, t_cold, _ = turbine_scalar(ct_x, ct_y, ct_z, w, th, p_hi, p_lo, cp)
+    dp1 = plenum_rate_scalar(t3, pm[_I_VPTIN], m_valve, pt_m)
+    dp2 = plenum_rate_scalar(pt_t, pm[_I_VPTOUT], pt_m, m_exh)
+    # closed loop; t_h is the loop turbine inlet (after rejecting heat to fan air)
+    cc_m, _, cc_t, _ = _compressor_col(cc_x, cc_y, cc_z, w, t_lo, p_lo, p_hi, cp)
+    m_loop, _, t_cold, _ = _turbine_col(ct_x, ct_y, ct_z, w, t_h, p_hi, p_lo, cp)
     fan_flow = pm[_I_FANF] * bypass
-    # cockpit / ACA node on the coldest air
-    cc = _max_c(m_loop * f_cp(pkair, t_cold), 1e-9)
-    q_cab = (1.0 - np.exp(-pm[_I_CABUA] / cc)) * cc * (t_cab - t_cold)
+    # cold air: cockpit / ACA node first (coldest air), then the PAO/air exchanger
+    q_cab = effectiveness_exchange_scalar(pm[_I_CABUA], m_loop, f_cp(pkair, t_cold), t_cab, t_cold)
     h_cab_out = f_enthalpy(pkair, t_cold) + q_cab / _max_c(m_loop, 1e-9)
     t_cab_out = f_temp_from_enthalpy(pkair, h_cab_out, t_cold)
     d_tcab = (load_air - q_cab) / pm[_I_CABC]
-    tr = t_ret
-    dp_hi = _R_AIR * cc_t / pm[_I_VHI] * (cc_m - m_loop)
-    dp_lo = g * _R_AIR / pm[_I_VLO] * (m_loop * tr - cc_m * t_lo)
-    d_tlo = _R_AIR * t_lo / (p_lo * pm[_I_VLO]) * (m_loop * (g * tr - t_lo) - cc_m * (g - 1.0) * t_lo)
+    # plenums: hi isothermal at the compressor exit temperature; lo adiabatic (temperature state)
+    dp_hi = plenum_rate_scalar(cc_t, pm[_I_VHI], cc_m, m_loop)
+    dp_lo = g * _R_AIR / pm[_I_VLO] * (m_loop * t_ret - cc_m * t_lo)
+    d_tlo = _R_AIR * t_lo / (p_lo * pm[_I_VLO]) * (m_loop * (g * t_ret - t_lo) - cc_m * (g - 1.0) * t_lo)
+    # shaft: powers from enthalpy so the ledger closes
     h_cc_out = f_enthalpy(pkair, cc_t)
     h_lo = f_enthalpy(pkair, t_lo)
     p_clc = cc_m * (h_cc_out - h_lo)
-    p_clt = m_loop * (f_enthalpy(pkair, th) - f_enthalpy(pkair, t_cold))
-    r = w / pm[_I_WDES]
-    p_loss = pm[_I_LOSS] * r * r
+    p_clt = m_loop * (f_enthalpy(pkair, t_h) - f_enthalpy(pkair, t_cold))
+    p_loss = windage_scalar(w, pm[_I_LOSS], pm[_I_WDES])
     p_net = pt_p + p_clt - p_clc - p_loss
     wmin = pm[_I_WMIN]
-    rate = p_net / (pm[_I_J] * _max_c(w, wmin))
-    dw = 0.0 if (w <= wmin and rate < 0.0) else rate
+    dw = shaft_rate_scalar(w, pm[_I_J], p_net, wmin)
+    # at the speed floor the shaft is held (outside the model): the power it cannot absorb is lost
     p_held = p_net if dw == 0.0 else 0.0
     dx[r0 + 0, c] = dw
     dx[r0 + 1, c] = dp1
@@ -681,129 +1043,26 @@ def _ipp_col(x, dx, r0, c, p0, t3, p3, lca, t_h, bypass, load_air, t_ret, pm, pk
     o[13] = fan_flow
     o[14] = t_cab_out
     o[15] = p_loss + p_held
+    # stored energy: shaft kinetic energy, hi and lo plenum inventories, cabin
     o[16] = (pm[_I_J] * _max_c(w, wmin) * dw + (cc_m - m_loop) * h_cc_out
-                  + m_loop * f_enthalpy(pkair, tr) - cc_m * h_lo + pm[_I_CABC] * d_tcab)
+             + m_loop * f_enthalpy(pkair, t_ret) - cc_m * h_lo + pm[_I_CABC] * d_tcab)
     o[17] = p1
     o[18] = p_hi
     o[19] = p_lo
 
 
 @_jit
-def ipp_derivatives(x, p0, t3, p3, lca, t_h, bypass, load_air, t_ret, pm, pkair,
-                    pt_x, pt_y, pt_z, cc_x, cc_y, cc_z, ct_x, ct_y, ct_z):
-    """``tms.IntegratedPowerPackage`` right-hand side for all columns of x (10, K); every other array
-    has length 1 or K. Returns (dx (10, K), out (N_IPP_OUT, K)); see the wrapper for the rows."""
-    K = x.shape[1]
-    dx = np.empty_like(x)
+def ipp_derivatives(X, A, pm, pkair, pt_x, pt_y, pt_z, cc_x, cc_y, cc_z, ct_x, ct_y, ct_z):
+    """``tms.IntegratedPowerPackage`` right-hand side for every column of X (10, K); A rows p0, Tt3,
+    Pt3, LCA supply temperature, loop turbine inlet temperature, engine bypass flow, heat load to air,
+    loop return temperature. Returns (dx (10, K), out (N_IPP_OUT, K))."""
+    K = X.shape[1]
+    dx = np.empty_like(X)
     out = np.empty((N_IPP_OUT, K))
-    s0 = 1 if p0.shape[0] > 1 else 0
-    s3 = 1 if t3.shape[0] > 1 else 0
-    sp3 = 1 if p3.shape[0] > 1 else 0
-    sl = 1 if lca.shape[0] > 1 else 0
-    sh = 1 if t_h.shape[0] > 1 else 0
-    sb = 1 if bypass.shape[0] > 1 else 0
-    sa = 1 if load_air.shape[0] > 1 else 0
-    sr = 1 if t_ret.shape[0] > 1 else 0
     o = np.empty(N_IPP_OUT)
     for c in range(K):
-        _ipp_col(x, dx, 0, c, p0[c * s0], t3[c * s3], p3[c * sp3], lca[c * sl], t_h[c * sh], bypass[c * sb],
-                 load_air[c * sa], t_ret[c * sr], pm, pkair, pt_x, pt_y, pt_z, cc_x, cc_y, cc_z, ct_x, ct_y, ct_z, o)
+        _ipp_col(X, dx, 0, c, A[0, c], A[1, c], A[2, c], A[3, c], A[4, c], A[5, c], A[6, c], A[7, c], pm, pkair,
+                 pt_x, pt_y, pt_z, cc_x, cc_y, cc_z, ct_x, ct_y, ct_z, o)
         for r in range(N_IPP_OUT):
             out[r, c] = o[r]
     return dx, out
-
-
-def columns(args, k):
-    """Each argument as a contiguous 1-D float64 array of length 1 or ``k``; None if one is not."""
-    out = []
-    for a in args:
-        a = np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
-        if a.shape[0] != 1 and a.shape[0] != k:
-            return None
-        out.append(a)
-    return out
-
-
-@_inline
-def _map_pump_col(gx, gy, zflat, pk, t, speed, pr, p_in, eta):
-    """One point of :func:`map_pump`: (mdot, hydraulic power, shaft power, outlet temperature)."""
-    nx = gx.shape[0]
-    ny = gy.shape[0]
-    fi = _frac_index(gx, speed)
-    fj = _frac_index(gy, pr)
-    i = min(int(fi), nx - 2) if fi > 0.0 else 0
-    j = min(int(fj), ny - 2) if fj > 0.0 else 0
-    fx = fi - i
-    fy = fj - j
-    k = i * ny + j
-    mdot = ((zflat[0, k] * (1 - fx) + zflat[0, k + ny] * fx) * (1 - fy)
-            + (zflat[0, k + 1] * (1 - fx) + zflat[0, k + ny + 1] * fx) * fy)
-    mdot = _max_c(mdot, 0.0)
-    w_hyd = mdot * p_in * (pr - 1.0) / f_density(pk, t, 0.0)
-    shaft = w_hyd / eta
-    h_out = f_enthalpy(pk, t) + shaft / _max_c(mdot, 1e-9)
-    return mdot, w_hyd, shaft, f_temp_from_enthalpy(pk, h_out, t)
-
-
-@_jit
-def map_pump(gx, gy, zflat, pk, temp, speed, pr, p_in, eta):
-    """``tms.PumpSpec``: map pump at liquid temperature ``temp`` (1-D) and ``speed`` (length 1 or
-    n). Returns (4, n): mdot, hydraulic power, shaft power, outlet temperature (enthalpy raised by
-    the shaft power)."""
-    n = temp.shape[0]
-    ss = 1 if speed.shape[0] > 1 else 0
-    out = np.empty((4, n))
-    for c in range(n):
-        m, w, sh, t = _map_pump_col(gx, gy, zflat, pk, temp[c], speed[c * ss], pr, p_in, eta)
-        out[0, c] = m
-        out[1, c] = w
-        out[2, c] = sh
-        out[3, c] = t
-    return out
-
-
-@_inline
-def _ssff_col(N, t0, pa, m0, w2c, bleed, d):
-    """One point of :func:`steady_fuel_flow`: (fuel flow, d fuel flow / d N)."""
-    g, cp, cpt = d[_D_G], d[_D_CP], d[_D_CPT]
-    a, b, cc, k = d[_D_A], d[_D_B], d[_D_C], d[_D_KLP]
-    ram = 1.0 + 0.5 * (g - 1.0) * m0 * m0
-    Tt2 = t0 * ram
-    excess = _max_c(m0 - 1.0, 0.0)
-    Pt2 = pa * ram ** (g / (g - 1.0)) * (d[_D_RMAX] * (1.0 - 0.075 * excess ** 1.35))
-    sqrt_theta2 = np.sqrt(Tt2 / d[_D_TSL])
-    delta2 = Pt2 / d[_D_PSL]
-    Nc = _max_c(N, 1e-3) / sqrt_theta2
-    bpr = d[_D_BPR] * Nc ** (-cc)
-    W_core = w2c * Nc ** (k * a) * delta2 / (sqrt_theta2 * (1.0 + bpr))
-    dW_core = W_core * (k * a + cc * bpr / (1.0 + bpr)) / Nc
-    A = d[_D_TAUF] - 1.0
-    B = d[_D_HPCRISE]
-    A_Nc2k = A * Nc ** (2.0 * k)
-    B_Nc2 = B * Nc * Nc
-    Tt3 = Tt2 * (1.0 + A_Nc2k + B_Nc2)
-    dTt3 = Tt2 * 2.0 * (k * A_Nc2k + B_Nc2) / Nc
-    Tt4 = Tt2 * d[_D_TT4R] * Nc ** b
-    dTt4 = b * Tt4 / Nc
-    den = d[_D_ETAB] * d[_D_LHV] - cpt * Tt4
-    f = (cpt * Tt4 - cp * Tt3) / den
-    df = (cpt * dTt4 * (1.0 + f) - cp * dTt3) / den
-    W_burner = W_core - bleed
-    return f * W_burner, (df * W_burner + f * dW_core) / sqrt_theta2
-
-
-@_jit
-def steady_fuel_flow(N, T0, p0, M0, w2c, bleed, d):
-    """``engine.steady_fuel_flow_and_slope`` on 1-D inputs (length 1 or K): returns (2, K)."""
-    K = max(N.shape[0], T0.shape[0], p0.shape[0], M0.shape[0], bleed.shape[0])
-    sN = 1 if N.shape[0] > 1 else 0
-    sT = 1 if T0.shape[0] > 1 else 0
-    sp = 1 if p0.shape[0] > 1 else 0
-    sM = 1 if M0.shape[0] > 1 else 0
-    sb = 1 if bleed.shape[0] > 1 else 0
-    out = np.empty((2, K))
-    for c in range(K):
-        wf, slope = _ssff_col(N[c * sN], T0[c * sT], p0[c * sp], M0[c * sM], w2c, bleed[c * sb], d)
-        out[0, c] = wf
-        out[1, c] = slope
-    return out

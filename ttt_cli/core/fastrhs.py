@@ -256,19 +256,19 @@ class FusedRHS:
                 and type(eng.gains) is ThrustControllerGains):
             return None
         loops = (model.fuel, model.oil, model.pao)
-        if not all(type(s.fluid) is Fluid and not s.fluid.is_gas and s.pump._fast for s in loops):
+        if not all(type(s.fluid) is Fluid and not s.fluid.is_gas and s.pump.builtin for s in loops):
             return None
         if not all(s.pump.fluid is s.fluid for s in loops) or np.ndim(model.pao.pump.speed) != 0:
             return None
         ipp = model.ipp
-        if not (ipp._compiled_ready() and type(ipp.air) is Fluid):
+        if type(ipp.air) is not Fluid:
             return None
         blocks = model.hx_blocks
         if tuple(b.key for b in blocks) != HX_NAMES:
             return None
         for b in blocks:
             hx = b.model
-            if not (type(hx) is CounterflowHeatExchanger and hx._fast):
+            if not (type(hx) is CounterflowHeatExchanger and type(hx.fluid_a) is Fluid and type(hx.fluid_b) is Fluid):
                 return None
         for m in (ipp.pt_map, ipp.clc_map, ipp.clt_map):
             if type(m) is not Map2D:

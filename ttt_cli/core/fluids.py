@@ -1,10 +1,13 @@
 """Working-fluid properties as polynomials in temperature (kelvin), as in the paper (§III.B).
 
-Every property function is pure and cheap: it clamps the temperature to the fit's valid range
-[t_min_K, t_max_K] and evaluates a polynomial by Horner's scheme (hand-written: about 20x faster
-than ``np.polyval`` for a scalar, 2x for small arrays). Clamping keeps the ODE right-hand side
-finite and smooth when a solver probes far outside the data; the caller checks ranges after a run
-with :func:`out_of_range`. Everything broadcasts over numpy arrays of any shape.
+Every property is the temperature clamped to the fit's valid range [t_min_K, t_max_K] and a
+polynomial evaluated by Horner's scheme. Clamping keeps the ODE right-hand side finite and smooth
+when a solver probes far outside the data; the caller checks ranges after a run with
+:func:`out_of_range`. The property functions broadcast over numpy arrays of any shape; they are
+thin wrappers of the compiled property code in :mod:`~ttt_cli.core.fastmath` (``f_property``), the
+one implementation the solver's kernels use too. The kernels read the fluid as its packed
+coefficients (``Fluid._pack``), so a fluid is its data: a subclass that overrides a property method
+changes nothing in the model — register a :class:`Fluid` with its own coefficients instead.
 
 Built-in fluids are fitted at import time (``numpy.polynomial.Polynomial.fit``) from the small
 tables in this module, so the coefficients can always be reproduced from — and never drift from —
@@ -39,21 +42,11 @@ __all__ = [
 ]
 
 
-_ZERO_1 = np.zeros(1)
 T_REF_K = 298.15  # enthalpy reference temperature (any fixed value: only differences matter)
-
-
-def _horner(coeffs: tuple[float, ...], x):
-    """Polynomial with coefficients highest power first (``np.polyfit`` order) at x.
-
-    The result always has x's shape (a constant comes back as an array like x, not a scalar).
-    """
-    if len(coeffs) == 1:
-        return coeffs[0] + 0.0 * x
-    result = coeffs[0]
-    for c in coeffs[1:]:
-        result = result * x + c
-    return result
+_FLOATS = (float, np.float64)
+_ONE = {code: np.array([code], dtype=np.int64) for code in range(6)}
+_ALL4 = np.array([_fm.RHO, _fm.CP, _fm.MU, _fm.K], dtype=np.int64)
+_NO_RHO = np.array([_fm.CP, _fm.MU, _fm.K], dtype=np.int64)
 
 
 class FluidProperties(NamedTuple):
@@ -99,53 +92,43 @@ class Fluid:
             if len(coeffs) == 0 and not (field == "density_coeffs" and self.is_gas):
                 raise ValueError(f"fluid {self.name!r}: {field} is empty")
             object.__setattr__(self, field, tuple(float(c) for c in coeffs))
-        # enthalpy: the exact integral of the cp polynomial, zero at T_REF_K
+        # enthalpy: the exact integral of the cp polynomial, zero at T_REF_K; the constants of the
+        # pack by numpy's Horner loop (setup only), which rounds exactly as the kernels' one does
         deg = len(self.cp_coeffs) - 1
         h_coeffs = tuple(c / (deg + 1 - i) for i, c in enumerate(self.cp_coeffs)) + (0.0,)
-        object.__setattr__(self, "_h_coeffs", h_coeffs)
-        object.__setattr__(self, "_h_ref", _horner(h_coeffs, T_REF_K))
-        object.__setattr__(self, "_h_lo", _horner(h_coeffs, self.t_min_K))
-        object.__setattr__(self, "_h_hi", _horner(h_coeffs, self.t_max_K))
-        object.__setattr__(self, "_cp_lo", _horner(self.cp_coeffs, self.t_min_K))
-        object.__setattr__(self, "_cp_hi", _horner(self.cp_coeffs, self.t_max_K))
-        # everything in one float64 array for the compiled kernels (fastmath)
         object.__setattr__(self, "_pack", _fm.pack_fluid(
             self.t_min_K, self.t_max_K, self.is_gas, self.gas_constant_J_kg_K, self.viscosity_is_log,
-            self._h_ref, self._cp_lo, self._cp_hi, self.density_coeffs or (0.0,), self.cp_coeffs,
+            float(np.polyval(h_coeffs, T_REF_K)), float(np.polyval(self.cp_coeffs, self.t_min_K)),
+            float(np.polyval(self.cp_coeffs, self.t_max_K)), self.density_coeffs or (0.0,), self.cp_coeffs,
             self.viscosity_coeffs, self.conductivity_coeffs, h_coeffs))
 
-    # -- clamping ---------------------------------------------------------------------------
-    def clamp_K(self, temp_K):
-        """Temperature clamped to the fit range (plain float stays a float: fast path)."""
-        if isinstance(temp_K, (float, int)):
-            return min(max(temp_K, self.t_min_K), self.t_max_K)
-        return np.minimum(np.maximum(temp_K, self.t_min_K), self.t_max_K)
+    def _property(self, code, temp_K, pressure_Pa=0.0):
+        """One property through the compiled code: a numpy float for a float temperature, else an
+        array of the broadcast shape."""
+        if type(pressure_Pa) in _FLOATS:
+            if type(temp_K) in _FLOATS:          # the solver's one-column calls
+                return np.float64(_fm.f_property(self._pack, code, temp_K, pressure_Pa))
+            if type(temp_K) is np.ndarray:       # its columns and the output sampling
+                t = np.ascontiguousarray(temp_K, dtype=np.float64)
+                return _fm.fluid_property(self._pack, code, t.reshape(-1), pressure_Pa).reshape(t.shape)
+        shape, A = _fm.stack_columns(temp_K, pressure_Pa)
+        return _fm.unstack(_fm.fluid_properties(self._pack, _ONE[code], A), shape)[0]
 
-    # -- properties at already-clamped temperature ------------------------------------------
-    def _density(self, t_K, pressure_Pa):
-        if self.is_gas:
-            if pressure_Pa is None:
+    def _gas_pressure(self, pressure_Pa):
+        if pressure_Pa is None:
+            if self.is_gas:
                 raise ValueError(f"fluid {self.name!r} is a gas: density needs pressure_Pa")
-            return pressure_Pa / (self.gas_constant_J_kg_K * t_K)
-        return _horner(self.density_coeffs, t_K)
-
-    def _viscosity(self, t_K):
-        value = _horner(self.viscosity_coeffs, t_K)
-        return np.exp(value) if self.viscosity_is_log else value
+            return 0.0
+        return pressure_Pa
 
     # -- public property functions (temperature in K, clamped to the fit range) -------------
     def density_kg_m3(self, temp_K, pressure_Pa=None):
         """Density [kg/m^3]; a gas needs ``pressure_Pa`` (ideal gas), a liquid ignores it."""
-        if (not self.is_gas and type(temp_K) is np.ndarray and temp_K.dtype == np.float64
-                and temp_K.ndim == 1):
-            return _fm.density_1d(self._pack, temp_K, _ZERO_1)
-        return self._density(self.clamp_K(temp_K), pressure_Pa)
+        return self._property(_fm.RHO, temp_K, self._gas_pressure(pressure_Pa))
 
     def cp_J_kg_K(self, temp_K):
         """Isobaric specific heat [J/(kg K)]."""
-        if type(temp_K) is np.ndarray and temp_K.dtype == np.float64:
-            return _fm.cp_1d(self._pack, temp_K.ravel()).reshape(temp_K.shape)
-        return _horner(self.cp_coeffs, self.clamp_K(temp_K))
+        return self._property(_fm.CP, temp_K)
 
     def enthalpy_J_kg(self, temp_K):
         """Specific enthalpy [J/kg] relative to ``T_REF_K``: the integral of :meth:`cp_J_kg_K`.
@@ -154,41 +137,29 @@ class Fluid:
         cp; ``d h/d T`` equals :meth:`cp_J_kg_K` everywhere. Energy carried between components as
         ``mdot·h(T)`` makes loops conserve energy exactly even though cp varies.
         """
-        if type(temp_K) is np.ndarray and temp_K.dtype == np.float64:  # compiled kernel, same arithmetic
-            return _fm.enthalpy_1d(self._pack, temp_K.ravel()).reshape(temp_K.shape)
-        if type(temp_K) is np.float64 or type(temp_K) is float:
-            return np.float64(_fm.enthalpy_scalar(self._pack, temp_K))
-        t = self.clamp_K(temp_K)
-        # beyond the range: linear continuation, written with min/max (cheaper than np.where)
-        return (_horner(self._h_coeffs, t) - self._h_ref
-                + self._cp_lo * np.minimum(temp_K - self.t_min_K, 0.0)
-                + self._cp_hi * np.maximum(temp_K - self.t_max_K, 0.0))
+        return self._property(_fm.H, temp_K)
 
     def viscosity_Pa_s(self, temp_K):
         """Dynamic viscosity [Pa s]."""
-        return self._viscosity(self.clamp_K(temp_K))
+        return self._property(_fm.MU, temp_K)
 
     def conductivity_W_m_K(self, temp_K):
         """Thermal conductivity [W/(m K)]."""
-        return _horner(self.conductivity_coeffs, self.clamp_K(temp_K))
+        return self._property(_fm.K, temp_K)
 
     def prandtl(self, temp_K):
         """Prandtl number cp mu / k [-]."""
-        t = self.clamp_K(temp_K)
-        return _horner(self.cp_coeffs, t) * self._viscosity(t) / _horner(self.conductivity_coeffs, t)
+        return self._property(_fm.PR, temp_K)
 
     def properties(self, temp_K, pressure_Pa=None, *, with_density=True) -> FluidProperties:
-        """Density, cp, viscosity and conductivity together (one clamp; for inner loops).
+        """Density, cp, viscosity and conductivity together (one kernel call; for inner loops).
 
         With ``with_density=False`` the density field is None (then a gas needs no pressure).
         """
-        t = self.clamp_K(temp_K)
-        return FluidProperties(
-            self._density(t, pressure_Pa) if with_density else None,
-            _horner(self.cp_coeffs, t),
-            self._viscosity(t),
-            _horner(self.conductivity_coeffs, t),
-        )
+        p = self._gas_pressure(pressure_Pa) if with_density else 0.0
+        shape, A = _fm.stack_columns(temp_K, p)
+        rows = _fm.unstack(_fm.fluid_properties(self._pack, _ALL4 if with_density else _NO_RHO, A), shape)
+        return FluidProperties(*rows) if with_density else FluidProperties(None, *rows)
 
 
 def out_of_range(fluid: Fluid, temp_K_array) -> tuple[float, float] | None:

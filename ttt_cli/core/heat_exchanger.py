@@ -38,7 +38,6 @@ import numpy as np
 
 from ttt_cli.core import fastmath as _fm
 from ttt_cli.core.fluids import Fluid
-from ttt_cli.core.heat_transfer import nusselt_tube
 
 __all__ = ["HeatExchangerGeometry", "HXOut", "CounterflowHeatExchanger"]
 
@@ -139,123 +138,41 @@ class CounterflowHeatExchanger:
         return cap
 
     # -- physics ------------------------------------------------------------------------------
-    def _film_conductance_W_K(self, props, mdot_kg_s, temp_fluid_K, temp_wall_K):
-        """h A_i per node [W/K] from the tube correlation at the node's properties."""
-        re = mdot_kg_s * self._re_per_mdot_mu / props.viscosity_Pa_s
-        pr = props.cp_J_kg_K * props.viscosity_Pa_s / props.conductivity_W_m_K
-        nu = nusselt_tube(re, pr, temp_wall_K > temp_fluid_K)
-        return nu * props.conductivity_W_m_K * self._area_over_d
-
     def film_conductances_W_K(self, x, mdot_a_kg_s, mdot_b_kg_s):
-        """Per-node film conductances (h_a A_i, h_b A_i) [W/K], each shape (N,) or (N, k)."""
-        x = np.asarray(x, dtype=float)
-        ta, tb, tw = self.split_state(x)
-        mdot_a = np.maximum(mdot_a_kg_s, 0.0)
-        mdot_b = np.maximum(mdot_b_kg_s, 0.0)
-        pa = self.fluid_a.properties(ta, with_density=False)
-        pb = self.fluid_b.properties(tb, with_density=False)
-        return (self._film_conductance_W_K(pa, mdot_a, ta, tw),
-                self._film_conductance_W_K(pb, mdot_b, tb, tw))
+        """Per-node film conductances (h_a A_i, h_b A_i) [W/K], each shape (N,) or (N, k): the tube
+        correlation at each node's properties, "heating" where the wall is warmer than the fluid."""
+        shape, X, A = _fm.stack_states(x, mdot_a_kg_s, mdot_b_kg_s)
+        g = _fm.film_conductances(X, A, self.fluid_a._pack, self.fluid_b._pack, self.n_nodes,
+                                  self._re_per_mdot_mu, self._area_over_d)
+        n = self.n_nodes
+        return g[:n].reshape((n,) + shape), g[n:].reshape((n,) + shape)
 
     def derivatives(self, x, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
                     pressure_a_Pa=None, pressure_b_Pa=None) -> tuple[np.ndarray, HXOut]:
         """Time derivatives dx/dt [K/s] (same shape as x) and the outputs.
 
         Mass flows [kg/s] are clipped at >= 0 (no reversal); inlet temperatures in K; pressures
-        [Pa] are needed only for a gas stream (its density, hence its stored heat).
-
-        Built-in fluids and x of shape (3N,) or (3N, k) go through one compiled kernel
-        (:func:`~ttt_cli.core.fastmath.counterflow_hx`, the same equations in the same order);
-        anything else (subclassed fluids or film law, more dimensions) through the numpy code.
+        [Pa] are needed only for a gas stream (its density, hence its stored heat). Inputs are
+        scalars or broadcast against the trailing axes of x. Evaluated by the compiled kernel
+        :func:`~ttt_cli.core.fastmath.counterflow_hx` (the whole-aircraft kernel runs the same code).
         """
-        x = np.asarray(x, dtype=float)
-        if self._fast:
-            res = self._derivatives_compiled(x, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
-                                             pressure_a_Pa, pressure_b_Pa)
-            if res is not None:
-                return res
-        return self._derivatives_numpy(x, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
-                                       pressure_a_Pa, pressure_b_Pa)
-
-    @property
-    def _fast(self) -> bool:
-        return _fm.cached_check(self, (id(self.fluid_a), id(self.fluid_b)), self._fast_check)
-
-    def _fast_check(self) -> bool:
-        return (type(self.fluid_a) is Fluid and type(self.fluid_b) is Fluid
-                and type(self)._film_conductance_W_K is CounterflowHeatExchanger._film_conductance_W_K
-                and type(self)._derivatives_numpy is CounterflowHeatExchanger._derivatives_numpy)
-
-    def _derivatives_compiled(self, x, mdot_a, t_a_in, mdot_b, t_b_in, p_a, p_b):
-        if x.ndim not in (1, 2) or x.shape[0] != self.n_states:
-            return None
-        cols = 1 if x.ndim == 1 else x.shape[1]
-        for v, fluid in ((p_a, self.fluid_a), (p_b, self.fluid_b)):
-            if v is None and fluid.is_gas:
+        for p, fluid in ((pressure_a_Pa, self.fluid_a), (pressure_b_Pa, self.fluid_b)):
+            if p is None and fluid.is_gas:
                 raise ValueError(f"fluid {fluid.name!r} is a gas: density needs pressure_Pa")
-        ins = _fm.columns((mdot_a, t_a_in, mdot_b, t_b_in, 0.0 if p_a is None else p_a,
-                           0.0 if p_b is None else p_b), cols)
-        if ins is None or (x.ndim == 1 and any(a.shape[0] != 1 for a in ins)):
-            return None  # a broadcast the kernel does not do: numpy path
-        x2 = x if x.ndim == 2 else x.reshape(-1, 1)
-        dx, o = _fm.counterflow_hx(np.ascontiguousarray(x2), *ins, self.fluid_a._pack, self.fluid_b._pack,
-                                   self.n_nodes, self._re_per_mdot_mu, self._area_over_d,
-                                   self._wall_capacity_J_K, self._volume_a_node_m3, self._volume_b_node_m3)
+        x = np.asarray(x, dtype=float)
+        shape, X, A = _fm.stack_states(x, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
+                                       0.0 if pressure_a_Pa is None else pressure_a_Pa,
+                                       0.0 if pressure_b_Pa is None else pressure_b_Pa)
+        dx, o = _fm.counterflow_hx(X, A, self.fluid_a._pack, self.fluid_b._pack, self.n_nodes,
+                                   self._re_per_mdot_mu, self._area_over_d, self._wall_capacity_J_K,
+                                   self._volume_a_node_m3, self._volume_b_node_m3)
+        o = _fm.unstack(o, shape)
+        if x.shape[1:] != shape:   # the inputs broadcast the states: outlets of the broadcast states
+            x = X.reshape(x.shape[:1] + shape)
         n = self.n_nodes
-        if x.ndim == 1:
-            dx = dx.reshape(-1)
-            o = o[:, 0]
         out = HXOut(temp_a_out_K=x[n - 1], temp_b_out_K=x[n], heat_to_a_W=o[0], heat_to_b_W=o[1],
                     heat_wall_to_a_W=o[2], heat_wall_to_b_W=o[3], stored_energy_rate_W=o[4])
-        return dx, out
-
-    def _derivatives_numpy(self, x, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
-                           pressure_a_Pa=None, pressure_b_Pa=None):
-        """The reference implementation in numpy (any broadcastable shapes, any fluid objects)."""
-        n = self.n_nodes
-        ta, tb, tw = self.split_state(x)
-        mdot_a = np.maximum(mdot_a_kg_s, 0.0)
-        mdot_b = np.maximum(mdot_b_kg_s, 0.0)
-        pa = self.fluid_a.properties(ta, pressure_a_Pa)
-        pb = self.fluid_b.properties(tb, pressure_b_Pa)
-
-        q_wall_a = self._film_conductance_W_K(pa, mdot_a, ta, tw) * (tw - ta)  # wall -> a [W]
-        q_wall_b = self._film_conductance_W_K(pb, mdot_b, tb, tw) * (tw - tb)  # wall -> b [W]
-
-        # stream a enters node 1 and flows to N; stream b enters node N and flows to 1 (counterflow)
-        # enthalpy flow into each node [W]: mdot (h(T_up) - h(T_i)) telescopes along the stream, so the
-        # heat a stream carries away is exactly mdot (h_out - h_in), consistent with every other component
-        ha = self.fluid_a.enthalpy_J_kg(ta)
-        hb = self.fluid_b.enthalpy_J_kg(tb)
-        ha_up = np.empty_like(ha)
-        ha_up[0] = self.fluid_a.enthalpy_J_kg(temp_a_in_K)
-        ha_up[1:] = ha[:-1]
-        hb_up = np.empty_like(hb)
-        hb_up[-1] = self.fluid_b.enthalpy_J_kg(temp_b_in_K)
-        hb_up[:-1] = hb[1:]
-        transport_a = mdot_a * (ha_up - ha)
-        transport_b = mdot_b * (hb_up - hb)
-
-        cap_a = pa.density_kg_m3 * self._volume_a_node_m3 * pa.cp_J_kg_K  # J/K per node
-        cap_b = pb.density_kg_m3 * self._volume_b_node_m3 * pb.cp_J_kg_K
-        dxdt = np.empty_like(x)
-        dxdt[:n] = (transport_a + q_wall_a) / cap_a
-        dxdt[n:2 * n] = (transport_b + q_wall_b) / cap_b
-        dxdt[2 * n:] = -(q_wall_a + q_wall_b) / self._wall_capacity_J_K
-
-        # computed from dxdt (not as the algebraic identity) so the ledger really checks the model
-        stored = ((cap_a * dxdt[:n]).sum(axis=0) + (cap_b * dxdt[n:2 * n]).sum(axis=0)
-                  + self._wall_capacity_J_K * dxdt[2 * n:].sum(axis=0))
-        out = HXOut(
-            temp_a_out_K=ta[-1],
-            temp_b_out_K=tb[0],
-            heat_to_a_W=-transport_a.sum(axis=0),
-            heat_to_b_W=-transport_b.sum(axis=0),
-            heat_wall_to_a_W=q_wall_a.sum(axis=0),
-            heat_wall_to_b_W=q_wall_b.sum(axis=0),
-            stored_energy_rate_W=stored,
-        )
-        return dxdt, out
+        return dx.reshape(dx.shape[:1] + shape), out
 
     def steady_state(self, mdot_a_kg_s, temp_a_in_K, mdot_b_kg_s, temp_b_in_K,
                      pressure_a_Pa=None, pressure_b_Pa=None, *, tol_K=1e-10,

@@ -3,11 +3,15 @@
 Pure functions that broadcast over numpy arrays of any shape. The tube correlation (paper §III.B,
 Eqs. 7-9) is Dittus–Boelter in turbulent flow with a laminar floor, blended linearly through the
 transition so that h is continuous in flow rate — a jump in h would upset the stiff solver's
-Newton iterations and step-size control.
+Newton iterations and step-size control. The correlation itself is the compiled code the heat
+exchanger runs (:func:`~ttt_cli.core.fastmath.nusselt_tube_scalar`); the functions here wrap it.
 """
 from __future__ import annotations
 
 import numpy as np
+
+from . import fastmath as _fm
+from .fastmath import NU_LAMINAR, RE_LAMINAR_MAX, RE_TURBULENT_MIN
 
 __all__ = [
     "RE_LAMINAR_MAX",
@@ -23,20 +27,15 @@ __all__ = [
     "ua_series_W_K",
 ]
 
-# Tube-flow regimes. Below Re = 2300 pipe flow is laminar; Dittus–Boelter is stated for
-# Re >= 10 000 (Incropera & DeWitt, Eq. 8.60). In between we blend linearly in Re from the laminar
-# value to the Dittus–Boelter value at Re = 10 000, a continuous stand-in for the (non-unique)
-# transitional regime.
-RE_LAMINAR_MAX = 2300.0
-RE_TURBULENT_MIN = 10000.0
-# Fully developed laminar flow in a circular tube at uniform wall temperature.
-NU_LAMINAR = 3.66
-_INV_TRANSITION_SPAN = 1.0 / (RE_TURBULENT_MIN - RE_LAMINAR_MAX)
-
 
 def reynolds_tube(mdot_per_tube_kg_s, diameter_m, viscosity_Pa_s):
     """Tube Reynolds number Re = 4 mdot / (pi D mu) for the flow in one tube."""
     return 4.0 * mdot_per_tube_kg_s / (np.pi * diameter_m * viscosity_Pa_s)
+
+
+def _nusselt(row, re, pr, heating):
+    shape, A = _fm.stack_columns(re, pr, heating)
+    return _fm.unstack(_fm.tube_nusselt(A), shape)[row]
 
 
 def nusselt_dittus_boelter(re, pr, heating):
@@ -44,7 +43,7 @@ def nusselt_dittus_boelter(re, pr, heating):
 
     ``heating`` is a boolean (array): True where the wall is warmer than the fluid.
     """
-    return 0.023 * re**0.8 * pr ** np.where(heating, 0.4, 0.3)
+    return _nusselt(0, re, pr, heating)
 
 
 def nusselt_tube(re, pr, heating):
@@ -53,12 +52,7 @@ def nusselt_tube(re, pr, heating):
     Re <= RE_LAMINAR_MAX: 3.66; Re >= RE_TURBULENT_MIN: Dittus–Boelter; in between linear in Re
     from 3.66 to the Dittus–Boelter value at RE_TURBULENT_MIN. Re = 0 (no flow) gives 3.66.
     """
-    re = np.asarray(re, dtype=float)
-    # Dittus–Boelter at max(Re, Re_turb): equals DB(Re) in the turbulent range, DB(Re_turb) below.
-    nu_turb = nusselt_dittus_boelter(np.maximum(re, RE_TURBULENT_MIN), pr, heating)
-    # minimum/maximum rather than np.clip: same result, about 2x cheaper on small arrays
-    blend = np.minimum(np.maximum((re - RE_LAMINAR_MAX) * _INV_TRANSITION_SPAN, 0.0), 1.0)
-    return NU_LAMINAR + blend * (nu_turb - NU_LAMINAR)
+    return _nusselt(1, re, pr, heating)
 
 
 def convection_coefficient_W_m2_K(nu, conductivity_W_m_K, diameter_m):

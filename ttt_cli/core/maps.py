@@ -22,42 +22,19 @@ class Map2D:
     z: tuple[np.ndarray, ...]
 
     def __post_init__(self):
-        object.__setattr__(self, "_ix", np.arange(self.x.size, dtype=float))
-        object.__setattr__(self, "_iy", np.arange(self.y.size, dtype=float))
+        # the form the compiled lookup reads (fastmath._cell / _blend)
         object.__setattr__(self, "_zflat", np.stack([np.asarray(z, float).ravel() for z in self.z]))
         object.__setattr__(self, "_gx", np.ascontiguousarray(self.x, dtype=np.float64))
         object.__setattr__(self, "_gy", np.ascontiguousarray(self.y, dtype=np.float64))
 
     def __call__(self, xq, yq) -> tuple[np.ndarray, ...]:
-        """Bilinear interpolation of every output at (xq, yq), clamped to the grid.
+        """Bilinear interpolation of every output at (xq, yq), clamped to the grid; NaN propagates.
 
-        Evaluated by a compiled kernel (:func:`~ttt_cli.core.fastmath.bilinear_map`); the numpy
-        reference is :meth:`_call_numpy`.
+        Evaluated by the compiled lookup :func:`~ttt_cli.core.fastmath.bilinear_map`, the code the
+        pump and turbomachine kernels use.
         """
-        shape, (xs, ys) = _fm.as_columns(xq, yq)
-        v = _fm.bilinear_map(self._gx, self._gy, self._zflat, xs, ys)
-        if shape == ():
-            return tuple(v[:, 0])
-        return tuple(v.reshape((v.shape[0],) + shape))
-
-    def _call_numpy(self, xq, yq) -> tuple[np.ndarray, ...]:
-        """Bilinear interpolation of every output at (xq, yq), clamped to the grid (numpy).
-
-        ``np.interp`` against the index gives the fractional cell position with clamping in one
-        call; one gather per cell corner fetches all outputs at once.
-        """
-        nx, ny = self.x.size, self.y.size
-        fi = np.interp(xq, self.x, self._ix)
-        fj = np.interp(yq, self.y, self._iy)
-        # fmax maps NaN to 0 for the index only: fx/fy stay NaN, so NaN still propagates (sparsity probe)
-        i = np.minimum(np.fmax(fi, 0.0).astype(np.intp), nx - 2)
-        j = np.minimum(np.fmax(fj, 0.0).astype(np.intp), ny - 2)
-        fx, fy = fi - i, fj - j
-        k = i * ny + j
-        zf = self._zflat
-        v = ((zf[:, k] * (1 - fx) + zf[:, k + ny] * fx) * (1 - fy)
-             + (zf[:, k + 1] * (1 - fx) + zf[:, k + ny + 1] * fx) * fy)
-        return tuple(v)
+        shape, A = _fm.stack_columns(xq, yq)
+        return _fm.unstack(_fm.bilinear_map(self._gx, self._gy, self._zflat, A), shape)
 
 
 def map_from_rows(speed, pressure_ratio, *values) -> Map2D:

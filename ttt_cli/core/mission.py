@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .atmosphere import atmosphere
-from .fastmath import _jit, _max_c, _min_c, as_columns
+from .fastmath import _jit, _max_c, _min_c, stack_columns, unstack
 
 
 def _pchip_edge(h0, h1, m0, m1):
@@ -70,10 +70,11 @@ def pchip_scalar(x, c, t):
 
 
 @_jit
-def _pchip_1d(x, c, t):
-    out = np.empty((2, t.shape[0]))
-    for k in range(t.shape[0]):
-        out[0, k], out[1, k] = pchip_scalar(x, c, t[k])
+def _pchip_columns(x, c, A):
+    """:func:`pchip_scalar` at the times A[0]: (2, columns), value then slope."""
+    out = np.empty((2, A.shape[1]))
+    for k in range(A.shape[1]):
+        out[0, k], out[1, k] = pchip_scalar(x, c, A[0, k])
     return out
 
 
@@ -89,9 +90,8 @@ class PiecewiseCubic:
         A float time gives floats (so the scalar atmosphere follows), arrays give arrays."""
         if isinstance(t, (float, int)):
             return pchip_scalar(self.x, self.c, float(t))
-        shape, (tt,) = as_columns(t)
-        v = _pchip_1d(self.x, self.c, tt)
-        return v[0].reshape(shape), v[1].reshape(shape)
+        shape, A = stack_columns(t)
+        return unstack(_pchip_columns(self.x, self.c, A), shape)
 
 
 class FlightCondition(NamedTuple):

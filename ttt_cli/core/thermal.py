@@ -17,16 +17,22 @@ class PumpState(NamedTuple):
 
 
 def pump(pmap: Map2D, speed_fraction, pressure_ratio, inlet_pressure_Pa, density_kg_m3, efficiency) -> PumpState:
-    """Quasi-steady map-based pump (no inertia): ṁ = map(speed, PR); hydraulic work ṁ·Δp/ρ.
+    """Quasi-steady map-based pump (no inertia): ṁ = map(speed, PR) >= 0; hydraulic work ṁ·Δp/ρ.
 
     All shaft power ends up as heat in the liquid: the efficiency loss at the pump, and the
     hydraulic work when the pressure is throttled back down (return valve, nozzles). Callers add
-    ``shaft_power_W`` to the liquid's enthalpy (ΔT = Q/(ṁ c_p)).
+    ``shaft_power_W`` to the liquid's enthalpy (:func:`pump_outlet_temp_K`). ``pmap`` has one output
+    (flow); evaluated by the compiled :func:`~ttt_cli.core.fastmath.pump`.
     """
-    (mdot,) = pmap(speed_fraction, pressure_ratio)
-    mdot = np.maximum(mdot, 0.0)
-    w_hyd = mdot * inlet_pressure_Pa * (pressure_ratio - 1.0) / density_kg_m3
-    return PumpState(mdot, w_hyd, w_hyd / efficiency)
+    shape, A = _fm.stack_columns(speed_fraction, pressure_ratio, inlet_pressure_Pa, density_kg_m3, efficiency)
+    return PumpState(*_fm.unstack(_fm.pump(pmap._gx, pmap._gy, pmap._zflat, A), shape))
+
+
+def pump_outlet_temp_K(fluid: Fluid, temp_in_K, shaft_power_W, mdot_kg_s):
+    """Temperature of the liquid leaving a pump [K]: the inlet enthalpy raised by all the shaft power
+    [W] (flow [kg/s] floored at 1e-9 so a stopped pump stays finite)."""
+    shape, A = _fm.stack_columns(temp_in_K, shaft_power_W, mdot_kg_s)
+    return _fm.unstack(_fm.pump_outlet_temp(fluid._pack, A), shape)[0]
 
 
 def tank_temperature_rate_K_s(mass_kg, cp_J_kg_K, temp_K, mdot_return_kg_s, h_return_J_kg, h_tank_J_kg, heat_W):
@@ -52,20 +58,15 @@ def mix_enthalpy_J_kg(mdot_a, h_a, mdot_b, h_b):
     return np.where(total > 1e-12, (mdot_a * h_a + mdot_b * h_b) / np.maximum(total, 1e-12), 0.5 * (h_a + h_b))
 
 
-def temp_from_enthalpy_K(fluid, h_J_kg, guess_K):
-    """Invert h(T) by two Newton steps from a guess (h is smooth and nearly linear in T)."""
-    if type(fluid) is Fluid:  # built-in property model: one compiled kernel, same arithmetic
-        shape, (h, g) = _fm.as_columns(h_J_kg, guess_K)
-        t = _fm.temp_from_enthalpy_1d(fluid._pack, h, g)
-        return t[0] if shape == () else t.reshape(shape)
-    t = guess_K
-    for _ in range(2):
-        t = t + (h_J_kg - fluid.enthalpy_J_kg(t)) / fluid.cp_J_kg_K(t)
-    return t
+def temp_from_enthalpy_K(fluid: Fluid, h_J_kg, guess_K):
+    """Invert h(T) by two Newton steps from a guess (h is smooth and nearly linear in T), in the
+    compiled code the kernels use (:func:`~ttt_cli.core.fastmath.f_temp_from_enthalpy`)."""
+    shape, A = _fm.stack_columns(h_J_kg, guess_K)
+    return _fm.unstack(_fm.temp_from_enthalpy(fluid._pack, A), shape)[0]
 
 
 def effectiveness_exchange_W(ua_W_K, mdot_kg_s, cp_J_kg_K, node_temp_K, stream_in_K):
     """Heat from a lumped isothermal node to a stream passing it: ε ṁ c (T_node − T_in) with
     ε = 1 − exp(−UA/(ṁ c)) (an exchanger whose other side is at uniform temperature)."""
-    c = np.maximum(mdot_kg_s * cp_J_kg_K, 1e-9)
-    return (1.0 - np.exp(-ua_W_K / c)) * c * (node_temp_K - stream_in_K)
+    shape, A = _fm.stack_columns(ua_W_K, mdot_kg_s, cp_J_kg_K, node_temp_K, stream_in_K)
+    return _fm.unstack(_fm.effectiveness_exchange(A), shape)[0]

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .constants import CP_AIR_J_KG_K, GAMMA_AIR, R_AIR_J_KG_K
+from .constants import CP_AIR_J_KG_K
 from . import fastmath as _fm
 from .control import pi_controller
 from .fluids import Fluid
@@ -25,10 +25,8 @@ from .thermal import PumpState
 from .maps import Map2D, map_from_rows
 from .params import Params
 from .system_base import StateSpec, Subsystem
-from .thermal import (bearing_heat_W, effectiveness_exchange_W, mix_enthalpy_J_kg, tank_temperature_rate_K_s,
+from .thermal import (bearing_heat_W, mix_enthalpy_J_kg, pump_outlet_temp_K, tank_temperature_rate_K_s,
                       temp_from_enthalpy_K)
-from .turbomachinery import (compressor, orifice_flow_kg_s, plenum_pressure_rate_Pa_s, shaft_speed_rate_rad_s2,
-                             turbine, windage_loss_W)
 
 BEARINGS = ("fan", "compressor", "hpt", "lpt")
 
@@ -109,8 +107,11 @@ class PumpSpec:
 
     def __init__(self, params: Params, name: str, model, fluid: Fluid):
         p = params.section(f"pump.{name}")
+        if fluid.is_gas:
+            raise ValueError(f"pump {name!r}: fluid {fluid.name!r} is a gas; a pump moves a liquid")
         self.model = model        # the pump model the spreadsheet names (PumpModel protocol)
-        # the built-in map pump has a compiled fast path; any other model goes through .performance()
+        # the built-in map pump runs as one compiled kernel (map, work and outlet temperature); any
+        # other model through its .performance()
         self.builtin = type(model).__name__ == "MapPump" and type(model).__module__.endswith("plugins.builtin")
         self.map = getattr(model, "map", None)
         self.gear_ratio = p.get("gear_ratio", 1.0)
@@ -121,34 +122,17 @@ class PumpSpec:
         self.fluid = fluid
 
     def __call__(self, temp_K, spool_speed=None):
+        """(PumpState, outlet temperature [K]) at liquid temperature ``temp_K`` and the drive's speed."""
         speed = self.speed if spool_speed is None else self.gear_ratio * spool_speed
-        if self._fast and np.ndim(temp_K) <= 1 and np.ndim(speed) <= np.ndim(temp_K):
-            # one compiled kernel for map, hydraulic work and outlet temperature (same equations)
-            t = np.ascontiguousarray(temp_K, dtype=np.float64).reshape(-1)
-            s = np.ascontiguousarray(speed, dtype=np.float64).reshape(-1)
-            if s.shape[0] in (1, t.shape[0]):
-                m = self.map
-                o = _fm.map_pump(m._gx, m._gy, m._zflat, self.fluid._pack, t, s, float(self.pr), float(self.p_in),
-                                 float(self.eta))
-                if np.ndim(temp_K) == 0:
-                    o = o[:, 0]
-                return PumpState(o[0], o[1], o[2]), o[3]
-        return self._call_numpy(temp_K, speed)
-
-    @property
-    def _fast(self) -> bool:
-        return _fm.cached_check(self, (id(self.fluid), id(self.map), self.pr, self.p_in, self.eta), self._fast_check)
-
-    def _fast_check(self) -> bool:
-        return (self.builtin and type(self.fluid) is Fluid and not self.fluid.is_gas and type(self.map) is Map2D
-                and len(self.map.z) == 1 and np.ndim(self.pr) == 0 and np.ndim(self.p_in) == 0
-                and np.ndim(self.eta) == 0)
-
-    def _call_numpy(self, temp_K, speed):
+        if self.builtin:
+            m = self.map
+            shape, A = _fm.stack_columns(temp_K, speed)
+            o = _fm.unstack(_fm.map_pump(m._gx, m._gy, m._zflat, self.fluid._pack, A, float(self.pr),
+                                         float(self.p_in), float(self.eta)), shape)
+            return PumpState(*o[:3]), o[3]
         rho = self.fluid.density_kg_m3(temp_K)
         st = self.model.performance(speed * np.ones_like(temp_K), self.pr, self.p_in, rho)
-        h_out = self.fluid.enthalpy_J_kg(temp_K) + st.shaft_power_W / np.maximum(st.mdot_kg_s, 1e-9)
-        return st, temp_from_enthalpy_K(self.fluid, h_out, temp_K)
+        return st, pump_outlet_temp_K(self.fluid, temp_K, st.shaft_power_W, st.mdot_kg_s)
 
 
 class FuelSystem(Subsystem):
@@ -310,6 +294,9 @@ class IntegratedPowerPackage(Subsystem):
         g = params.section("ipp")
         self.air = air
         self.pt_map, self.clc_map, self.clt_map = maps["power_turbine"], maps["loop_compressor"], maps["loop_turbine"]
+        for m in (self.pt_map, self.clc_map, self.clt_map):
+            if len(m.z) != 2:   # the kernel reads exactly these two outputs
+                raise ValueError("an IPP turbomachine map needs two outputs: corrected flow and efficiency")
         self.w_design = g["design_speed"]
         self.w_min = g["min_speed"] * self.w_design
         self.w_max = g["max_speed"] * self.w_design
@@ -351,10 +338,6 @@ class IntegratedPowerPackage(Subsystem):
                          self.fan_fraction, self.cabin_ua, self.cabin_C, self.loss_design_W, self.w_design,
                          self.inertia, CP_AIR_J_KG_K], dtype=np.float64)
 
-    def _compiled_ready(self) -> bool:
-        return (type(self.air) is Fluid and all(type(m) is Map2D and len(m.z) == 2
-                                                 for m in (self.pt_map, self.clc_map, self.clt_map)))
-
     def initial_state(self):
         p_lo = self.p_charge
         return np.array([self.w0, 3.0e5, 1.2e5, 3.5 * p_lo, p_lo, 290.0, self.cabin_T0, self.w0, 0.2, 0.5])
@@ -364,33 +347,21 @@ class IntegratedPowerPackage(Subsystem):
         bus["ipp_speed"] = x[0]
 
     def derivatives(self, t, x, bus):
-        if self._pm is None:
-            self._pm = self._kernel_params if self._compiled_ready() else False
-        if self._pm is not False and x.ndim in (1, 2):
-            res = self._derivatives_compiled(x, bus)
-            if res is not None:
-                return res
-        return self._derivatives_numpy(t, x, bus)
-
-    _pm = None
-
-    def _derivatives_compiled(self, x, bus):
-        """One kernel (:func:`~ttt_cli.core.fastmath.ipp_derivatives`) for the equations of
-        :meth:`_derivatives_numpy`, in the same order."""
+        """The IPP right-hand side, in one compiled kernel (:func:`~ttt_cli.core.fastmath.ipp_derivatives`):
+        cascade control (LCA temperature -> speed demand -> power-turbine flow demand -> valve), bleed
+        valve, power turbine and exhaust with their plenums, the closed loop (compressor, hi plenum,
+        loop/fan exchanger, loop turbine, cockpit/ACA node, PAO/air exchanger, lo plenum) and the
+        shaft, whose powers come from enthalpy so the ledger closes."""
         e = bus["engine"]
-        k = 1 if x.ndim == 1 else x.shape[1]
-        cols = _fm.columns((bus["ambient_pressure"], e.Tt3_K, e.Pt3_Pa, bus["lca_supply_temp"],
-                            bus["hx_loop_fan_a_out_temp"], e.bypass_airflow_kg_s, bus["load_to_air"],
-                            bus["hx_pao_air_b_out_temp"]), k)
-        if cols is None:
-            return None
+        shape, X, A = _fm.stack_states(x, bus["ambient_pressure"], e.Tt3_K, e.Pt3_Pa, bus["lca_supply_temp"],
+                                       bus["hx_loop_fan_a_out_temp"], e.bypass_airflow_kg_s, bus["load_to_air"],
+                                       bus["hx_pao_air_b_out_temp"])
+        if self._pm is None:
+            self._pm = self._kernel_params
         m1, m2, m3 = self.pt_map, self.clc_map, self.clt_map
-        x2 = np.ascontiguousarray(x).reshape(x.shape[0], k)
-        dx, o = _fm.ipp_derivatives(x2, *cols, self._pm, self.air._pack, m1._gx, m1._gy, m1._zflat,
+        dx, o = _fm.ipp_derivatives(X, A, self._pm, self.air._pack, m1._gx, m1._gy, m1._zflat,
                                     m2._gx, m2._gy, m2._zflat, m3._gx, m3._gy, m3._zflat)
-        if x.ndim == 1:
-            dx = dx[:, 0]
-            o = o[:, 0]
+        o = _fm.unstack(o, shape)
         m_loop = o[8]
         bus["hx_in"]["loop_fan"] = ((m_loop, o[12], o[18]), (o[13], e.Tt13_K, e.Pt13_Pa))
         a_in = bus["hx_in"].pop("pao_air_a")
@@ -402,72 +373,11 @@ class IntegratedPowerPackage(Subsystem):
                    ipp_pt_inlet_pressure=o[17], cabin_cooling=o[11])
         led = bus["ledger"]
         led["gen_turbomachinery"] = o[5]
-        led["out_ambient"] = o[15]
+        led["out_ambient"] = o[15]        # shaft losses, and power the shaft cannot absorb at its floor
         led["stored_ipp"] = o[16]
-        return dx
+        return dx.reshape(dx.shape[:1] + shape)
 
-    def _derivatives_numpy(self, t, x, bus):
-        """The reference implementation in numpy (any shapes, any fluid and map objects)."""
-        w, p1, p2, p_hi, p_lo, t_lo, t_cab, i_temp, i_speed, i_flow = x
-        air = self.air
-        e = bus["engine"]
-        p0, t3, p3 = bus["ambient_pressure"], e.Tt3_K, e.Pt3_Pa
-        # --- cascade control: LCA temperature -> speed demand -> PT flow demand -> valve
-        kp, ki = self.g_temp
-        w_dem, d_itemp = pi_controller(bus["lca_supply_temp"] - self.setpoint_K, i_temp, kp, ki, self.w_min, self.w_max)
-        kp, ki, flow_max = self.g_speed
-        m_dem, d_ispeed = pi_controller(w_dem - w, i_speed, kp, ki, 0.0, flow_max)
-        # --- bleed side: valve, power turbine, exhaust
-        pt = turbine(self.pt_map, w, t3, p1, p2, CP_AIR_J_KG_K)
-        kp, ki = self.g_flow
-        valve, d_iflow = pi_controller(m_dem - pt.mdot_kg_s, i_flow, kp, ki, 0.0, 1.0)
-        m_valve = orifice_flow_kg_s(valve * self.valve_area, p3, t3, p1)
-        m_exh = orifice_flow_kg_s(self.exhaust_area, p2, pt.temp_out_K, p0)
-        dp1 = plenum_pressure_rate_Pa_s(t3, self.v_pt_in, m_valve, pt.mdot_kg_s)
-        dp2 = plenum_pressure_rate_Pa_s(pt.temp_out_K, self.v_pt_out, pt.mdot_kg_s, m_exh)
-        # --- closed loop
-        clc = compressor(self.clc_map, w, t_lo, p_lo, p_hi, CP_AIR_J_KG_K)
-        t_h = bus["hx_loop_fan_a_out_temp"]  # loop turbine inlet (after rejecting to fan air)
-        clt = turbine(self.clt_map, w, t_h, p_hi, p_lo, CP_AIR_J_KG_K)
-        m_loop = clt.mdot_kg_s
-        fan_flow = self.fan_fraction * e.bypass_airflow_kg_s
-        bus["hx_in"]["loop_fan"] = ((m_loop, clc.temp_out_K, p_hi), (fan_flow, e.Tt13_K, e.Pt13_Pa))
-        # cold air: cockpit / ACA node first (coldest air), then the PAO/air exchanger
-        t_cold = clt.temp_out_K
-        q_cab = effectiveness_exchange_W(self.cabin_ua, m_loop, air.cp_J_kg_K(t_cold), t_cab, t_cold)
-        h_cab_out = air.enthalpy_J_kg(t_cold) + q_cab / np.maximum(m_loop, 1e-9)
-        t_cab_out = temp_from_enthalpy_K(air, h_cab_out, t_cold)
-        d_tcab = (bus["load_to_air"] - q_cab) / self.cabin_C
-        a_in = bus["hx_in"].pop("pao_air_a")
-        bus["hx_in"]["pao_air"] = (a_in, (m_loop, t_cab_out, p_lo))
-        t_ret = bus["hx_pao_air_b_out_temp"]  # loop air back to the low-side plenum
-        # plenums: hi isothermal at the compressor exit temperature; lo adiabatic (temperature state)
-        dp_hi = plenum_pressure_rate_Pa_s(clc.temp_out_K, self.v_hi, clc.mdot_kg_s, m_loop)
-        g = GAMMA_AIR
-        dp_lo = g * R_AIR_J_KG_K / self.v_lo * (m_loop * t_ret - clc.mdot_kg_s * t_lo)
-        d_tlo = R_AIR_J_KG_K * t_lo / (p_lo * self.v_lo) * (m_loop * (g * t_ret - t_lo) - clc.mdot_kg_s * (g - 1.0) * t_lo)
-        # --- shaft: powers from enthalpy so the ledger closes
-        h = air.enthalpy_J_kg
-        p_clc = clc.mdot_kg_s * (h(clc.temp_out_K) - h(t_lo))
-        p_clt = m_loop * (h(t_h) - h(clt.temp_out_K))
-        p_loss = windage_loss_W(w, self.loss_design_W, self.w_design)
-        p_net = pt.power_W + p_clt - p_clc - p_loss
-        dw = shaft_speed_rate_rad_s2(w, self.inertia, p_net, self.w_min)
-        # at the speed floor the shaft is held (outside the model): the power it cannot absorb is lost
-        p_held = np.where(dw == 0.0, p_net, 0.0)
-        bus.update(ipp_speed_demand=w_dem, ipp_valve_position=valve, ipp_pt_flow=pt.mdot_kg_s,
-                   ipp_pt_flow_demand=m_dem, ipp_bleed_flow=m_valve, ipp_pt_power=pt.power_W,
-                   ipp_compressor_power=p_clc, ipp_loop_turbine_power=p_clt, ipp_loop_flow=m_loop,
-                   ipp_loop_pressure_ratio=p_hi / p_lo, ipp_cold_air_temp=clt.temp_out_K,
-                   ipp_pt_inlet_pressure=p1, cabin_cooling=q_cab)
-        led = bus["ledger"]
-        led["gen_turbomachinery"] = pt.power_W
-        led["out_ambient"] = p_loss + p_held
-        led["stored_ipp"] = (self.inertia * np.maximum(w, self.w_min) * dw           # shaft kinetic energy
-                             + (clc.mdot_kg_s - m_loop) * h(clc.temp_out_K)           # hi plenum inventory
-                             + m_loop * h(t_ret) - clc.mdot_kg_s * h(t_lo)            # lo plenum inventory
-                             + self.cabin_C * d_tcab)
-        return np.stack([dw, dp1, dp2, dp_hi, dp_lo, d_tlo, d_tcab, d_itemp, d_ispeed, d_iflow])
+    _pm = None
 
     def capacitances(self, x, bus):
         c = np.zeros_like(x)
