@@ -90,7 +90,27 @@ def test_continuous_across_layer_boundaries():
     np.testing.assert_allclose(below.pressure_Pa, above.pressure_Pa, rtol=1e-9)
 
 
-def test_mixed_layer_array_matches_scalars():
+# The standard's layer definition (Table 4): base geopotential altitude m', base temperature K,
+# lapse rate K/m', with the base pressures of BASE_PRESSURES_1976_PA (and 101325 Pa at 0 m')
+LAYERS_1976 = [(0.0, 288.15, -6.5e-3), (11000.0, 216.65, 0.0), (20000.0, 216.65, 1.0e-3),
+               (32000.0, 228.65, 2.8e-3), (47000.0, 270.65, 0.0), (51000.0, 270.65, -2.8e-3),
+               (71000.0, 214.65, -2.0e-3)]
+
+
+def _std_1976(z):
+    """T and p from the layer definition: T = Tb + L (H - Hb); p = pb (Tb/T)^(g0 M0 / (R* L)), or
+    pb exp(-g0 M0 (H - Hb) / (R* Tb)) in an isothermal layer."""
+    gmr = 9.80665 * 0.0289644 / 8.31432
+    h = EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
+    p_base = [101325.0] + [p for _, p in BASE_PRESSURES_1976_PA]
+    i = max([0] + [k for k, layer in enumerate(LAYERS_1976) if h >= layer[0]])
+    h_b, t_b, lapse = LAYERS_1976[i]
+    t = t_b + lapse * (h - h_b)
+    p = p_base[i] * (math.exp(-gmr * (h - h_b) / t_b) if lapse == 0.0 else (t_b / t) ** (gmr / lapse))
+    return t, p
+
+
+def test_mixed_layer_array_against_the_layer_definition():
     z = np.array([[-1000.0, 0.0, 5000.0], [11000.0, 25000.0, 40000.0],
                   [49000.0, 60000.0, 80000.0]])
     atm = atmosphere(z)
@@ -98,9 +118,11 @@ def test_mixed_layer_array_matches_scalars():
     for field in atm:
         assert field.shape == z.shape
     for idx in np.ndindex(z.shape):
-        scalar = atmosphere(float(z[idx]))
-        for got, want in zip(atm, scalar):
-            assert got[idx] == pytest.approx(want, rel=1e-13)
+        t, p = _std_1976(float(z[idx]))
+        assert atm.temperature_K[idx] == pytest.approx(t, rel=1e-12)
+        assert atm.pressure_Pa[idx] == pytest.approx(p, rel=2e-6)      # Table 4 prints 7 digits
+        assert atm.density_kg_m3[idx] == pytest.approx(p / (R_AIR_1976_J_KG_K * t), rel=2e-6)
+        assert atm.speed_of_sound_m_s[idx] == pytest.approx(math.sqrt(1.4 * R_AIR_1976_J_KG_K * t), rel=1e-12)
 
 
 def test_scalar_in_float_out():

@@ -9,10 +9,11 @@ from ttt_cli.core.constants import CP_AIR_J_KG_K, GAMMA_AIR, R_AIR_J_KG_K
 from ttt_cli.core.control import pi_controller
 from ttt_cli.core.fluids import BUILTIN_FLUIDS
 from ttt_cli.core.maps import Map2D, generic_compressor_map, generic_turbine_map, map_from_rows
-from ttt_cli.core.thermal import (mix_enthalpy_J_kg, pump, tank_heating_closed_form_K, tank_temperature_rate_K_s,
-                                  temp_from_enthalpy_K)
+from ttt_cli.core.fluids import constant_property_fluid
+from ttt_cli.core.thermal import (effectiveness_exchange_W, mix_enthalpy_J_kg, pump, pump_outlet_temp_K,
+                                  tank_heating_closed_form_K, tank_temperature_rate_K_s, temp_from_enthalpy_K)
 from ttt_cli.core.turbomachinery import (PSI_CHOKED, compressor, orifice_flow_kg_s, plenum_pressure_rate_Pa_s,
-                                         turbine)
+                                         shaft_speed_rate_rad_s2, turbine, windage_loss_W)
 
 
 def test_tank_heating_with_falling_mass_matches_closed_form():
@@ -71,6 +72,21 @@ def test_pump_work_and_heat():
     assert st.shaft_power_W == pytest.approx(2 * st.hydraulic_power_W)
 
 
+def test_pump_outlet_temperature_takes_all_shaft_power():
+    f = constant_property_fluid("c", 800.0, 2000.0, 1e-3, 0.1)
+    t = pump_outlet_temp_K(f, np.array([300.0, 320.0]), np.array([4000.0, 500.0]), np.array([2.0, 0.5]))
+    np.testing.assert_allclose(t, [300.0 + 4000.0 / (2.0 * 2000.0), 320.0 + 500.0 / (0.5 * 2000.0)], rtol=1e-12)
+    assert pump_outlet_temp_K(f, 300.0, 0.0, 0.0) == 300.0                 # a stopped pump: no heat
+
+
+def test_effectiveness_exchange_limits():
+    # epsilon = 1 - exp(-NTU): NTU = 1 by hand, and a huge UA brings the stream to the node temperature
+    assert effectiveness_exchange_W(2000.0, 2.0, 1000.0, 350.0, 300.0) == pytest.approx(
+        (1.0 - np.exp(-1.0)) * 2000.0 * 50.0, rel=1e-12)
+    assert effectiveness_exchange_W(1e9, 2.0, 1000.0, 350.0, 300.0) == pytest.approx(2.0 * 1000.0 * 50.0)
+    assert effectiveness_exchange_W(500.0, 0.0, 1000.0, 350.0, 300.0) == pytest.approx(0.0, abs=1e-6)   # no flow
+
+
 def test_orifice_choked_and_symmetric():
     area, p, T = 1e-3, 5e5, 600.0
     choked = orifice_flow_kg_s(area, p, T, 1e5)
@@ -79,6 +95,25 @@ def test_orifice_choked_and_symmetric():
     assert orifice_flow_kg_s(area, 1e5, T, p) < 0            # reverses with Δp
     pr = np.linspace(0.5, 1.0, 200)
     assert np.all(np.diff(orifice_flow_kg_s(area, p, T, pr * p)) <= 0)   # monotone, continuous to zero
+
+
+def test_subsonic_orifice_is_isentropic_expansion_to_the_downstream_pressure():
+    """ṁ = A ρ9 V9 at the throat, with T9 = T (p_lo/p_hi)^((γ-1)/γ) and V9² = 2 c_p (T - T9)."""
+    area, p, T = 1e-3, 2e5, 450.0
+    p_down = np.array([0.6, 0.75, 0.9, 0.99]) * p               # all above the critical ratio 0.528
+    t9 = T * (p_down / p) ** ((GAMMA_AIR - 1) / GAMMA_AIR)
+    v9 = np.sqrt(2 * CP_AIR_J_KG_K * (T - t9))
+    expected = area * p_down / (R_AIR_J_KG_K * t9) * v9
+    np.testing.assert_allclose(orifice_flow_kg_s(area, p, T, p_down), expected, rtol=1e-12)
+    np.testing.assert_allclose(orifice_flow_kg_s(area, p_down, T, p), -expected, rtol=1e-12)
+
+
+def test_shaft_and_windage():
+    assert windage_loss_W(np.array([0.0, 500.0, 1000.0]), 800.0, 1000.0) == pytest.approx([0.0, 200.0, 800.0])
+    assert shaft_speed_rate_rad_s2(1000.0, 0.02, 4000.0, 300.0) == pytest.approx(4000.0 / (0.02 * 1000.0))
+    # below the floor the rate uses the floor speed and cannot be negative
+    np.testing.assert_allclose(shaft_speed_rate_rad_s2(np.array([100.0, 100.0]), 0.02, np.array([600.0, -600.0]),
+                                                       300.0), [600.0 / (0.02 * 300.0), 0.0])
 
 
 def test_plenum_is_ideal_gas_mass_balance():
@@ -100,6 +135,16 @@ def test_compressor_and_turbine_thermodynamics():
     t = turbine(tmap, 6000.0, 600.0, 4e5, 1e5, CP_AIR_J_KG_K)
     assert 600.0 * 4**-k < t.temp_out_K < 600.0 and t.power_W > 0
     assert turbine(tmap, 6000.0, 600.0, 1e5, 1e5, CP_AIR_J_KG_K).mdot_kg_s == 0.0   # no pressure ratio, no flow
+    # loss-free machines on a flat map: isentropic exit temperatures, flow = corrected flow × δ/√θ
+    flat = Map2D(speeds * 6000.0, prs, (np.full((11, 11), 0.4), np.ones((11, 11))))
+    pr = np.array([1.5, 2.5, 4.0])
+    c = compressor(flat, 6000.0, 300.0, 1e5, pr * 1e5, CP_AIR_J_KG_K)
+    np.testing.assert_allclose(c.temp_out_K, 300.0 * pr**k, rtol=1e-13)
+    np.testing.assert_allclose(c.mdot_kg_s, 0.4 * (1e5 / 101325.0) / np.sqrt(300.0 / 288.15), rtol=1e-13)
+    np.testing.assert_allclose(c.power_W, c.mdot_kg_s * CP_AIR_J_KG_K * (c.temp_out_K - 300.0), rtol=1e-13)
+    t = turbine(flat, 6000.0, 700.0, pr * 1e5, 1e5, CP_AIR_J_KG_K)
+    np.testing.assert_allclose(t.temp_out_K, 700.0 * pr**-k, rtol=1e-13)
+    np.testing.assert_allclose(t.efficiency, 1.0)
 
 
 def test_pi_controller_holds_set_point_and_does_not_wind_up():
@@ -121,3 +166,16 @@ def test_pi_controller_holds_set_point_and_does_not_wind_up():
     assert y[0] == pytest.approx(1.0, abs=1e-3)      # saturated output held the plant at its max
     assert y[2] == pytest.approx(0.5, abs=1e-3)
     assert abs(sol.sol(299.0)[1] - 1.0) < 0.3        # integrator stayed near the limit
+
+
+def test_pi_controller_algebra_tracking_time_and_pure_p():
+    e = np.array([0.1, 0.6, -0.4])
+    u, di = pi_controller(e, 0.2, 1.5, 0.5, np.array([0.0, 0.0, -0.1]), 1.0, tracking_time_s=2.0)
+    raw = 1.5 * e + 0.2                                  # 0.35, 1.1 (above 1), -0.4 (below -0.1)
+    np.testing.assert_allclose(u, [0.35, 1.0, -0.1])
+    np.testing.assert_allclose(di, 0.5 * e + (u - raw) / 2.0)
+    assert di[0] == pytest.approx(0.05)                 # unsaturated: plain integration
+    u, di = pi_controller(0.3, 0.1, 2.0, 0.0, 0.0, 1.0)  # ki = 0: pure P, integrator held
+    assert u == pytest.approx(0.7) and di == 0.0
+    u, di = pi_controller(0.3, 0.1, 0.0, 0.25, 0.0, 1.0)  # kp = 0: default tracking time 1 s
+    assert u == pytest.approx(0.1) and di == pytest.approx(0.25 * 0.3)

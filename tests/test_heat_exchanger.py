@@ -9,7 +9,6 @@ from ttt_cli.core.heat_exchanger import CounterflowHeatExchanger, HeatExchangerG
 from ttt_cli.core.heat_transfer import (
     convection_coefficient_W_m2_K,
     effectiveness_counterflow,
-    nusselt_tube,
     reynolds_tube,
     ua_series_W_K,
 )
@@ -28,8 +27,11 @@ def _geometry(n_nodes, **kw):
 
 
 def _h_W_m2_K(mdot_kg_s, heating):
+    """Dittus–Boelter film coefficient worked out here (the flows used are fully turbulent)."""
     re = reynolds_tube(mdot_kg_s / TUBES, D_M, MU)
-    return convection_coefficient_W_m2_K(nusselt_tube(re, CP * MU / K, heating), K, D_M)
+    assert re > 1e4
+    nu = 0.023 * re**0.8 * (CP * MU / K) ** (0.4 if heating else 0.3)
+    return convection_coefficient_W_m2_K(nu, K, D_M)
 
 
 def test_layout_and_initial_state():
@@ -205,3 +207,43 @@ def test_column_stacked_states_equal_separate_calls():
         np.testing.assert_allclose(dxdt[:, j], dj, rtol=1e-13, atol=1e-12)
         for field_all, field_j in zip(out, oj):
             assert field_all[j] == pytest.approx(field_j, rel=1e-13, abs=1e-9)
+
+
+def test_film_conductances_are_the_tube_correlation_per_node():
+    hx = CounterflowHeatExchanger(_geometry(2), CONST, CONST)
+    x = np.array([360.0, 350.0, 300.0, 310.0, 340.0, 330.0])      # wall between the streams at each node
+    ga, gb = hx.film_conductances_W_K(x, 0.5, 1.0)
+    a_node = AREA_M2 / 2
+    np.testing.assert_allclose(ga, _h_W_m2_K(0.5, False) * a_node, rtol=1e-12)   # a is cooled by the wall
+    np.testing.assert_allclose(gb, _h_W_m2_K(1.0, True) * a_node, rtol=1e-12)    # b is heated
+    ga0, _ = hx.film_conductances_W_K(x, -0.2, 1.0)                               # reversed flow: none
+    np.testing.assert_allclose(ga0, 3.66 * K / D_M * a_node, rtol=1e-12)          # laminar floor
+
+
+def test_exchanger_integrated_to_steady_state_meets_eps_ntu():
+    """The transient model itself (not the steady-state solver), run to steady state with 60 nodes:
+    the heat exchanged is the analytic counterflow ε-NTU value to within the O(1/N) discretisation."""
+    mdot_a, mdot_b, t_a_in, t_b_in = 0.5, 1.0, 350.0, 300.0
+    hx = CounterflowHeatExchanger(_geometry(60), CONST, CONST)
+    sol = solve_ivp(lambda _t, x: hx.derivatives(x, mdot_a, t_a_in, mdot_b, t_b_in)[0], (0.0, 600.0),
+                    hx.initial_state(320.0), method="BDF", rtol=1e-10, atol=1e-10, vectorized=True)
+    assert sol.success
+    dx, out = hx.derivatives(sol.y[:, -1], mdot_a, t_a_in, mdot_b, t_b_in)
+    assert np.max(np.abs(dx)) < 1e-7
+    ua = ua_series_W_K(_h_W_m2_K(mdot_a, False), _h_W_m2_K(mdot_b, True), AREA_M2)
+    c_min, c_max = mdot_a * CP, mdot_b * CP
+    q_exact = effectiveness_counterflow(ua / c_min, c_min / c_max) * c_min * (t_a_in - t_b_in)
+    assert out.heat_to_b_W == pytest.approx(q_exact, rel=0.01)
+    assert out.heat_to_a_W == pytest.approx(-out.heat_to_b_W, rel=1e-9)
+
+
+def test_state_vector_broadcasts_against_column_inputs():
+    hx = CounterflowHeatExchanger(_geometry(3), BUILTIN_FLUIDS["pao"], BUILTIN_FLUIDS["jp8"])
+    x = np.linspace(290.0, 350.0, hx.n_states)
+    flows = np.array([0.1, 0.4, 0.9])
+    dx, out = hx.derivatives(x, flows, 350.0, 0.6, 290.0)
+    assert dx.shape == (hx.n_states, 3) and out.temp_a_out_K.shape == (3,)
+    for j, m in enumerate(flows):
+        dj, oj = hx.derivatives(np.column_stack([x] * 3), m, 350.0, 0.6, 290.0)
+        np.testing.assert_array_equal(dx[:, j], dj[:, 0])
+        assert out.heat_to_b_W[j] == oj.heat_to_b_W[0]

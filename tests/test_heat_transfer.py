@@ -47,7 +47,7 @@ def test_laminar_branch():
 
 def test_transition_is_linear_and_continuous():
     pr = 7.0
-    db_turb = nusselt_dittus_boelter(RE_TURBULENT_MIN, pr, True)
+    db_turb = 0.023 * RE_TURBULENT_MIN**0.8 * pr**0.4    # Dittus–Boelter, heated, at Re = 10 000
     mid = 0.5 * (RE_LAMINAR_MAX + RE_TURBULENT_MIN)
     assert nusselt_tube(mid, pr, True) == pytest.approx(0.5 * (NU_LAMINAR + db_turb), rel=1e-12)
     # continuity at both ends of the blend
@@ -66,8 +66,11 @@ def test_nusselt_broadcasts_with_heating_array():
     heating = np.array([[True, False], [True, False]])
     nu = nusselt_tube(re, 3.0, heating)
     assert nu.shape == (2, 2)
-    assert nu[1, 0] == pytest.approx(nusselt_dittus_boelter(20000.0, 3.0, True))
-    assert nu[1, 1] == pytest.approx(nusselt_dittus_boelter(80000.0, 3.0, False))
+    assert nu[0, 0] == NU_LAMINAR
+    assert nu[0, 1] == pytest.approx(NU_LAMINAR + (5000.0 - 2300.0) / 7700.0
+                                     * (0.023 * 1e4**0.8 * 3.0**0.3 - NU_LAMINAR), rel=1e-12)   # cooled blend
+    assert nu[1, 0] == pytest.approx(0.023 * 20000.0**0.8 * 3.0**0.4, rel=1e-12)
+    assert nu[1, 1] == pytest.approx(0.023 * 80000.0**0.8 * 3.0**0.3, rel=1e-12)
 
 
 def test_convection_coefficient():
