@@ -98,7 +98,7 @@ def test_run_uses_params_template_in_cwd(tmp_path):
 
 def test_first_run_on_a_machine_says_it_compiles(tmp_path):
     """With an empty kernel cache the run announces the one-off compile; with the cache it does not."""
-    code = "from ttt_cli.core.fastrhs import kernels_cached; print(kernels_cached())"
+    code = "from ttt_cli.components.kernel import kernels_cached; print(kernels_cached())"
     cold = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                           env=dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "empty_cache"))).stdout.strip()
     assert cold == "False"
@@ -109,9 +109,9 @@ def test_first_run_on_a_machine_says_it_compiles(tmp_path):
 
 def test_compile_note_printed_only_when_compiling(monkeypatch):
     from ttt_cli import cli
-    from ttt_cli.core import fastrhs
+    from ttt_cli.components import kernel
     for cached, shown in ((False, True), (True, False), (None, False)):
-        monkeypatch.setattr(fastrhs, "kernels_cached", lambda c=cached: c)
+        monkeypatch.setattr(kernel, "kernels_cached", lambda c=cached: c)
         with cli.console.capture() as cap:
             cli._note_if_compiling()
         assert ("compiling the numerical kernels" in cap.get()) is shown

@@ -14,6 +14,10 @@ Public API::
 """
 __version__ = "0.1.0"
 
+from ._numba_cache import configure as _configure_kernel_cache  # noqa: E402
+
+_configure_kernel_cache()                 # before any kernel module imports numba
+
 from .api import bundled_template, load_params, ode_problem, simulate  # noqa: E402
 from .core.errors import InputError, ModelError, ParameterError, SimulationError  # noqa: E402
 from .core.params import Params  # noqa: E402

@@ -55,9 +55,9 @@ def load_params(path: str | Path | None = None, plugins=()) -> Params:
 
 
 def build_model(params: Params):
-    """The :class:`~ttt_cli.core.system.AircraftModel` of ``params``, its models built through this
+    """The :class:`~ttt_cli.aircraft.model.AircraftModel` of ``params``, its models built through this
     process's plugins (built-ins, installed entry points, the files in ``params.plugin_paths``)."""
-    from .core.system import AircraftModel
+    from .aircraft.model import AircraftModel
     return AircraftModel(params, model_catalog(params.plugin_paths))
 
 

@@ -57,7 +57,7 @@ COMPILE_NOTE = ("[dim]first run of this version on this machine: compiling the n
 
 
 def _note_if_compiling() -> None:
-    from .core.fastrhs import kernels_cached
+    from .components.kernel import kernels_cached
     if kernels_cached() is False:
         console.print(COMPILE_NOTE)
 

@@ -87,14 +87,19 @@ def evaluate_limit(t_s, values_si, spec: LimitSpec, channel: Channel) -> LimitRe
     """Evaluate one limit on an SI channel sampled at times ``t_s`` (uniform or not)."""
     t_s = np.asarray(t_s, float)
     v = units.from_si(np.asarray(values_si, float), spec.unit, difference=channel.difference)
+    # the extreme's time is the first sample within 1e-7 of it: samples that tie to the CSV's 9 digits
+    # (a flat peak) give the same time whether the values come from the run or from its saved file
+    tie = 1e-7 * max(float(np.max(np.abs(v))), 1.0)
     if spec.bound == "max":
-        k = int(np.argmax(v))
+        extreme = float(np.max(v))
+        k = int(np.argmax(v >= extreme - tie))
         outside = v > spec.value
-        margin = spec.value - v[k]
+        margin = spec.value - extreme
     else:
-        k = int(np.argmin(v))
+        extreme = float(np.min(v))
+        k = int(np.argmax(v <= extreme + tie))
         outside = v < spec.value
-        margin = v[k] - spec.value
+        margin = extreme - spec.value
     windows = violation_windows(t_s, outside)
     dt = np.diff(t_s)
     # time outside: each outside sample owns half of each neighbouring interval
@@ -102,7 +107,7 @@ def evaluate_limit(t_s, values_si, spec: LimitSpec, channel: Channel) -> LimitRe
     weight[:-1] += 0.5 * dt
     weight[1:] += 0.5 * dt
     return LimitResult(spec.channel, spec.bound, spec.value, spec.unit, spec.description,
-                       passed=not outside.any(), extreme=float(v[k]), extreme_time_s=float(t_s[k]),
+                       passed=not outside.any(), extreme=extreme, extreme_time_s=float(t_s[k]),
                        margin=float(margin), first_violation_s=windows[0][0] if windows else None,
                        time_outside_s=float(weight[outside].sum()), windows=windows)
 

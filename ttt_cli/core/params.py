@@ -187,6 +187,24 @@ class Params:
             raise ParameterError(problems, "invalid parameter overrides")
         return self._replace(values=values)
 
+    def with_parameters(self, specs) -> "Params":
+        """A new set with extra parameter rows (:class:`~ttt_cli.core.schema.ParamSpec`) at their
+        defaults: what a variant architecture's new instances read."""
+        from .schema import Schema
+        specs = tuple(specs)
+        values = dict(self._values)
+        problems: list[Problem] = []
+        for spec in specs:
+            si, err = check_value(spec, spec.default, None)
+            if err:
+                problems.append(Problem(f"default {err}", key=spec.name))
+            values[spec.name] = si
+        if problems:
+            raise ParameterError(problems, "invalid parameter rows")
+        out = self._replace(values=values)
+        out.schema = Schema(self.schema.params + specs, self.schema.tables)
+        return out
+
     def with_table(self, sheet: str, columns: Mapping[str, Any], column_units: Mapping[str, str] | None = None,
                    notes: Iterable[str] | None = None) -> "Params":
         """A new set with table ``sheet`` replaced by ``columns`` (column name → values, in the template

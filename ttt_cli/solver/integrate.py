@@ -52,15 +52,21 @@ class SolverStats:
 
 class NDF:
     """One integration of dy/dt = fun(t, y) from ``t0`` to ``t_end`` onto ``t_grid`` (its first point is
-    ``t0``, where the output is ``y0``). ``fun(t, Y)`` takes states (n, k) and returns (n, k)."""
+    ``t0``, where the output is ``y0``). ``fun(t, Y)`` takes states (n, k) and returns (n, k); a ``fun``
+    with a ``compiled_rhs`` attribute (a context registered in :data:`ndf.COMPILED_RHS`) is evaluated
+    inside the compiled integrator, with no Python per step."""
 
     def __init__(self, fun: Callable, t0: float, y0: np.ndarray, t_end: float, t_grid: np.ndarray, *,
                  rtol: float, atol: np.ndarray, max_step: float, first_step: float,
                  pattern: np.ndarray, fd_scale: np.ndarray):
         n = y0.size
         self.n = n
-        self.cb = next(_IDS)
-        ndf.CALLBACKS[self.cb] = fun
+        self.cb = None
+        self.ctx = getattr(fun, "compiled_rhs", None)
+        if self.ctx is None:
+            self.cb = next(_IDS)
+            ndf.CALLBACKS[self.cb] = fun
+            self.ctx = self.cb
         self.gcol = color_columns(pattern)
         rows, cols = np.nonzero(pattern)
         self.rows, self.cols = rows.astype(np.int64), cols.astype(np.int64)
@@ -70,7 +76,6 @@ class NDF:
         self.fw[[ndf.F_T, ndf.F_TEND, ndf.F_RTOL, ndf.F_MAXSTEP]] = t0, t_end, rtol, max_step
         # Newton tolerance relative to the error tolerance (Hairer & Wanner IV.8: κ·Tol, κ in 0.01-0.1)
         self.fw[ndf.F_NEWTON_TOL] = max(10.0 * ndf.EPS / rtol, min(0.03, rtol ** 0.5))
-        self.iw[ndf.I_CB] = self.cb
         self.iw[ndf.I_ORDER] = 1
         self.atol = np.ascontiguousarray(atol, dtype=np.float64)
         self.fd_scale = np.ascontiguousarray(fd_scale, dtype=np.float64)
@@ -84,6 +89,7 @@ class NDF:
         self.YJ = np.zeros((n, self.n_groups + 1))
         self.FJ = np.zeros((n, self.n_groups + 1))
         self.bad = np.zeros(n, dtype=np.int64)
+        ndf.share(self.Y1, self.F1, self.YJ, self.FJ)
         self.t_grid = np.ascontiguousarray(t_grid, dtype=np.float64)
         self.Y_out = np.empty((self.t_grid.size, n))
         self.D[0] = y0
@@ -91,22 +97,24 @@ class NDF:
         self.iw[ndf.I_FILLED] = 1
         # f(t0, y0): the first difference, and the first check of the model
         self.Y1[:, 0] = y0
-        ndf.rhs_columns(self.cb, t0, self.Y1, self.F1)
+        ndf.rhs_columns(self.ctx, t0, self.Y1, self.F1)
         self.iw[ndf.I_NFEV] += 1
         self.f0 = self.F1[:, 0].copy()
         h0 = min(first_step, max_step, t_end - t0)
         self.fw[ndf.F_H] = h0
         self.D[1] = h0 * self.f0
-        self.jacobian_ok = ndf._jacobian(self.iw, t0, self.D[0], self.fd_scale, self.rows, self.cols, self.gcol,
+        self.jacobian_ok = ndf._jacobian(self.ctx, self.iw, t0, self.D[0], self.fd_scale, self.rows, self.cols, self.gcol,
                                          self.YJ, self.FJ, self.W[ndf._W_HSTEP], self.J, self.bad)
         self.fw[ndf.F_T_JAC] = t0
         self.iw[ndf.I_JAC_FRESH] = 1
 
     def close(self) -> None:
-        ndf.CALLBACKS.pop(self.cb, None)
+        ndf.unshare(self.Y1, self.F1, self.YJ, self.FJ)
+        if self.cb is not None:
+            ndf.CALLBACKS.pop(self.cb, None)
 
     def advance(self, max_steps: int) -> None:
-        ndf.advance(self.D, self.iw, self.fw, self.atol, self.J, self.LU, self.piv, self.rows, self.cols,
+        ndf.advance(self.ctx, self.D, self.iw, self.fw, self.atol, self.J, self.LU, self.piv, self.rows, self.cols,
                     self.gcol, self.fd_scale, self.W, self.Y1, self.F1, self.YJ, self.FJ, self.bad,
                     self.t_grid, self.Y_out, max_steps)
 

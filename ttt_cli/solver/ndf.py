@@ -19,7 +19,8 @@ The interpolating polynomial through the last k+1 points, p(t_n + s h) = Σ_j D[
 φ_j(s) = s(s+1)…(s+j-1)/j!, gives the dense output and the re-interpolation for a new step r h:
     D'[i] = Σ_j M_ij D[j],  M_ij = Σ_{l=0..i} (-1)^l C(i, l) φ_j(-l r).
 
-The right-hand side is the caller's: :func:`rhs_columns` calls a Python function registered in
+The right-hand side comes with a context ``ctx``: a compiled one (the assembled aircraft, registered
+in :data:`COMPILED_RHS`) runs inline, so no Python runs per step; an integer is a Python function in
 :data:`CALLBACKS` (one call per evaluation, all Jacobian columns at once). Everything else — predictor,
 Newton, LU, error control, order selection, dense output onto the caller's time grid — runs compiled.
 No ``fastmath``: IEEE semantics, so runs are deterministic and NaN is seen.
@@ -27,7 +28,8 @@ No ``fastmath``: IEEE semantics, so runs are deterministic and NaN is seen.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, objmode
+from numba import njit, objmode, types
+from numba.extending import overload
 
 KMAX = 5
 NEWTON_MAXITER = 4
@@ -45,9 +47,9 @@ ERR_CONST = np.append(KAPPA, 0.0) * GAMMA + 1.0 / np.arange(1, KMAX + 3)
 F_T, F_H, F_TEND, F_RTOL, F_MAXSTEP, F_NEWTON_TOL, F_T_JAC = range(7)
 N_FW = 7
 # integer workspace iw
-(I_ORDER, I_EQUAL, I_STATUS, I_JAC_FRESH, I_LU_OK, I_NFEV, I_NJEV, I_NLU, I_NSTEP, I_NREJ, I_FILLED, I_CB,
- I_NNEWTON_FAIL) = range(13)
-N_IW = 13
+(I_ORDER, I_EQUAL, I_STATUS, I_JAC_FRESH, I_LU_OK, I_NFEV, I_NJEV, I_NLU, I_NSTEP, I_NREJ, I_FILLED,
+ I_NNEWTON_FAIL) = range(12)
+N_IW = 12
 # status codes
 RUNNING, DONE, FAIL_STEP, FAIL_JACOBIAN, FAIL_STATE = range(5)
 # rows of the scratch matrix W
@@ -58,6 +60,26 @@ CALLBACKS: dict = {}
 """Python right-hand sides by id: ``fun(t, Y) -> F`` with Y (n, k). Registered by the driver for one
 integration (:class:`ttt_cli.solver.integrate.NDF`)."""
 
+SHARED: dict = {}
+"""Buffers compiled code may hand to Python by address (a Python callback inside a compiled right-hand
+side receives only integers: a call that passes arrays costs ~10-100 µs even when not taken)."""
+
+
+def share(*arrays) -> None:
+    for a in arrays:
+        SHARED[a.ctypes.data] = a
+
+
+def unshare(*arrays) -> None:
+    for a in arrays:
+        SHARED.pop(a.ctypes.data, None)
+
+
+COMPILED_RHS: list = []
+"""(type test, implementation) pairs: a compiled right-hand side registers how :func:`rhs` evaluates it
+for its context type (e.g. the assembled aircraft for its plan tuple), so the whole integration runs
+compiled with no Python per step. Registered at import, before anything is compiled."""
+
 
 def _call_registered(cb: int, t: float, Y: np.ndarray, F: np.ndarray) -> None:
     F[...] = CALLBACKS[cb](t, Y)
@@ -67,11 +89,31 @@ def _jit(fn):
     return njit(cache=True, nogil=True, error_model="numpy")(fn)
 
 
-@njit(cache=True, error_model="numpy")    # not nogil: the call needs the GIL anyway
-def rhs_columns(cb, t, Y, F):
-    """F = f(t, Y) for the columns of Y, through the registered Python function ``cb``."""
+def rhs(ctx, t, Y, F):
+    """F = f(t, Y) for the columns of Y: ``ctx`` an integer = a registered Python function
+    (:data:`CALLBACKS`), otherwise a compiled right-hand side of :data:`COMPILED_RHS`."""
+    raise NotImplementedError("compiled use only")
+
+
+def _python_rhs(ctx, t, Y, F):
     with objmode():
-        _call_registered(cb, t, Y, F)
+        _call_registered(ctx, t, Y, F)
+
+
+@overload(rhs, jit_options={"cache": True})
+def _rhs_impl(ctx, t, Y, F):
+    if isinstance(ctx, types.Integer):
+        return _python_rhs
+    for accepts, impl in COMPILED_RHS:
+        if accepts(ctx):
+            return impl
+    raise TypeError(f"no compiled right-hand side for {ctx}")
+
+
+@njit(cache=True, error_model="numpy")    # not nogil: a Python right-hand side needs the GIL anyway
+def rhs_columns(ctx, t, Y, F):
+    """F = f(t, Y) for context ``ctx`` (see :func:`rhs`), callable from Python."""
+    rhs(ctx, t, Y, F)
 
 
 # --- dense LU with partial pivoting ------------------------------------------------------------------
@@ -155,9 +197,9 @@ def fd_assemble(F, hstep, rows, cols, gcol, J):
 
 
 @_jit
-def _jacobian(iw, t, y, fd_scale, rows, cols, gcol, YJ, FJ, hstep, J, bad):
+def _jacobian(ctx, iw, t, y, fd_scale, rows, cols, gcol, YJ, FJ, hstep, J, bad):
     fd_columns(y, fd_scale, gcol, YJ, hstep)
-    rhs_columns(iw[I_CB], t, YJ, FJ)
+    rhs(ctx, t, YJ, FJ)
     iw[I_NFEV] += 1
     iw[I_NJEV] += 1
     fd_assemble(FJ, hstep, rows, cols, gcol, J)
@@ -226,7 +268,7 @@ def _rms(v, scale):
 
 # --- one step ------------------------------------------------------------------------------------------
 @_jit
-def _newton(iw, fw, t_new, c, W, Y1, F1, LU, piv):
+def _newton(ctx, iw, fw, t_new, c, W, Y1, F1, LU, piv):
     """Simplified Newton on α_k d + Σ γ_j D[j] = h f(t_new, y⁰ + d), scaled by 1/α_k. Returns the
     iteration count (> 0) on convergence, 0 on failure; W[_W_Y] = y, W[_W_D] = d."""
     n = W.shape[1]
@@ -239,7 +281,7 @@ def _newton(iw, fw, t_new, c, W, Y1, F1, LU, piv):
     for it in range(NEWTON_MAXITER):
         for i in range(n):
             Y1[i, 0] = y[i]
-        rhs_columns(iw[I_CB], t_new, Y1, F1)
+        rhs(ctx, t_new, Y1, F1)
         iw[I_NFEV] += 1
         for i in range(n):
             dy[i] = c * F1[i, 0] - psi[i] - d[i]
@@ -271,7 +313,7 @@ def _set_step(D, iw, fw, h_new):
 
 
 @_jit
-def step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out):
+def step(ctx, D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out):
     """Take one accepted step (status stays RUNNING or becomes DONE) and fill the rows of ``Y_out``
     (one per point of ``t_grid``) it passed, iw[I_FILLED] = how many are filled; or set a failure status."""
     n = D.shape[1]
@@ -311,11 +353,11 @@ def step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ,
                 _set_step(D, iw, fw, 0.5 * h)      # singular Newton matrix: a smaller c moves it to I
                 continue
             iw[I_LU_OK] = 1
-        n_iter = _newton(iw, fw, t_new, c, W, Y1, F1, LU, piv)
+        n_iter = _newton(ctx, iw, fw, t_new, c, W, Y1, F1, LU, piv)
         if n_iter == 0:
             iw[I_NNEWTON_FAIL] += 1
             if iw[I_JAC_FRESH] == 0:
-                if not _jacobian(iw, t_new, pred, fd_scale, rows, cols, gcol, YJ, FJ, W[_W_HSTEP], J, bad):
+                if not _jacobian(ctx, iw, t_new, pred, fd_scale, rows, cols, gcol, YJ, FJ, W[_W_HSTEP], J, bad):
                     fw[F_T_JAC] = t_new
                     iw[I_STATUS] = FAIL_JACOBIAN
                     return
@@ -383,10 +425,10 @@ def step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ,
 
 
 @_jit
-def advance(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad,
+def advance(ctx, D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad,
             t_grid, Y_out, max_steps):
     """Up to ``max_steps`` accepted steps (fewer if the integration ends or fails)."""
     for _ in range(max_steps):
         if iw[I_STATUS] != RUNNING:
             return
-        step(D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out)
+        step(ctx, D, iw, fw, atol, J, LU, piv, rows, cols, gcol, fd_scale, W, Y1, F1, YJ, FJ, bad, t_grid, Y_out)

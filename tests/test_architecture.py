@@ -1,0 +1,117 @@
+"""The aircraft is assembled from its architecture data: a variant is a change to the data plus its
+parameter rows, and it closes the energy ledger and behaves physically without any other edit."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import ttt_cli
+from ttt_cli.aircraft import architecture as arch
+from ttt_cli.aircraft.model import AircraftModel
+from ttt_cli.core.errors import InputError
+from ttt_cli.core.schema import ParamSpec
+from ttt_cli.core.tms_params import hx_params
+from ttt_cli.framework.assembly import Architecture, Instance
+
+LCA = "hx.pao_ram.a_out_temp"
+
+
+def ram_air_variant() -> Architecture:
+    """An extra PAO/ram-air exchanger after the PAO/air exchanger: the LCA is fed from its outlet."""
+    insts = []
+    for inst in arch.INSTANCES:
+        conn = {k: (LCA if v == "hx.pao_air.a_out_temp" else v) for k, v in inst.inputs.items()}
+        insts.append(replace(inst, inputs=conn))
+    insts += [
+        Instance("ram", "ram_air", {"ambient_temp": "environment.ambient_temp",
+                                    "ambient_pressure": "environment.ambient_pressure", "mach": "environment.mach",
+                                    "airspeed": "environment.airspeed"}),
+        Instance("hx.pao_ram", "heat_exchanger",
+                 {"a_flow": "pump.pao.flow", "a_temp": "hx.pao_air.a_out_temp", "a_pressure": "pump.pao.pressure_out",
+                  "b_flow": "ram.flow", "b_temp": "ram.temp_out", "b_pressure": "ram.pressure_out"},
+                 energy={"out_ram_air": "heat_to_b"}, options={"initial_temp": "pao.initial_temp"}),
+    ]
+    channels = dict(arch.CHANNELS, lca_supply_temp=LCA)
+    return Architecture(tuple(insts), arch.SUMS, channels)
+
+
+def ram_air_params(params):
+    rows = hx_params("pao_ram", "PAO -> ram-air exchanger", "pao", "air", diameter_in=0.25, tubes=300,
+                     area_ft2=120.0, wall_lb=40.0, vol_a_gal=0.6, vol_b_gal=6.0, why="variant test")
+    rows += (ParamSpec("ram.inlet_area", 0.15, "ft^2", "ram-air inlet area", "variant test", 0.0, 10.0),
+             ParamSpec("ram.recovery", 0.9, "-", "ram-air temperature recovery factor", "variant test", 0.0, 1.0))
+    return params.with_parameters(rows)
+
+
+@pytest.fixture(scope="module")
+def variant_run(default_params):
+    p = ram_air_params(default_params)
+    model = AircraftModel(p, ttt_cli.api.model_catalog(()), architecture=ram_air_variant())
+    return model, model.run()
+
+
+def test_variant_closes_the_energy_ledger(variant_run):
+    model, r = variant_run
+    led = r.metadata["energy_ledger"]
+    assert "out_ram_air" in led and led["out_ram_air"] > 0          # the new sink carries heat overboard
+    assert abs(led["closure_error"]) < 1e-6
+    assert abs(led["thermal_storage_mismatch"]) < 1e-3
+    assert model.n_states == 53 + 9                                # its 3 nodes × (a, b, wall)
+
+
+def test_ram_air_exchanger_cools_the_avionics_supply(variant_run, default_result):
+    _, r = variant_run
+    base = default_result.series("lca_supply_temp_K")
+    new = r.series("lca_supply_temp_K")
+    # ram air at its recovery temperature is a heat sink: the peaks of the descents (where the default
+    # aircraft fails its limit) come down, and the IPP, which holds the set point, works less
+    assert new.max() < base.max() - 1.0
+    assert r.series("ipp_pt_power_W").mean() < 0.97 * default_result.series("ipp_pt_power_W").mean()
+
+
+def test_a_dangling_connection_is_named(default_params):
+    bad = Architecture(arch.INSTANCES[:-1], arch.SUMS, arch.CHANNELS)      # hx.loop_fan removed
+    with pytest.raises(InputError) as e:
+        AircraftModel(default_params, ttt_cli.api.model_catalog(()), architecture=bad)
+    text = str(e.value) + " ".join(p.message for p in e.value.problems)
+    assert "hx.loop_fan.a_out_temp" in text and "ipp.loop_hot_temp" in text
+
+
+def test_an_algebraic_loop_is_refused(default_params):
+    insts = list(arch.INSTANCES)
+    i = next(k for k, x in enumerate(insts) if x.name == "vehicle")
+    insts[i] = replace(insts[i], inputs=dict(insts[i].inputs, mach="engine.spool_speed"))   # vehicle <- engine <- vehicle
+    with pytest.raises(InputError) as e:
+        AircraftModel(default_params, ttt_cli.api.model_catalog(()),
+                      architecture=Architecture(tuple(insts), arch.SUMS, arch.CHANNELS))
+    assert "algebraic loop" in " ".join(p.message for p in e.value.problems)
+
+
+def test_states_and_signals_have_generated_named_positions(default_params):
+    m = AircraftModel(default_params, ttt_cli.api.model_catalog(()))
+    names = [s.name for s in m.state_specs]
+    assert names[m.slices["fuel"].start] == "fuel.mass"
+    assert names[m.slices["hx.loop_fan"]][-1].startswith("hx.loop_fan.")
+    assert m.plan.rows["hx.pao_air.a_out_temp"] != m.plan.rows["hx.pao_air.b_out_temp"]
+
+
+def test_builtin_models_run_compiled(default_params):
+    m = AircraftModel(default_params, ttt_cli.api.model_catalog(()))
+    assert m.plan.slots == [] and (m.plan.codes > 0).all()
+
+
+def test_plugin_slots_give_the_builtin_numbers(default_params, default_result):
+    """Plugins that delegate every method to the built-ins (exchangers, a pump, the engine) run through
+    the Python slots of the same assembled right-hand side: the mission is the built-in one."""
+    from pathlib import Path
+    plugin = Path(__file__).parent / "plugin_files" / "delegating.py"
+    p = ttt_cli.load_params(None, plugins=[plugin]).with_overrides(
+        {"hx.loop_fan.model": "test.delegating", "hx.oil_fuel.model": "test.delegating",
+         "pump.fuel.model": "test.delegating", "engine.model": "test.delegating"})
+    m = ttt_cli.api.build_model(p)
+    assert {m.plan.names[i] for i, _ in m.plan.slots} == {"hx.loop_fan", "hx.oil_fuel", "pump.fuel", "engine",
+                                                          "engine.limits"}
+    r = ttt_cli.simulate(p)
+    for c in ("lca_supply_temp_K", "fuel_mass_kg", "engine_oil_temp_K", "hx_loop_fan_b_out_temp_K", "thrust_N"):
+        np.testing.assert_allclose(r.series(c), default_result.series(c), rtol=1e-9, atol=1e-9)
+    assert abs(r.metadata["energy_ledger"]["closure_error"]) < 1e-6

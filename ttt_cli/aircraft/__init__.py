@@ -1,0 +1,1 @@
+"""The aircraft: its architecture as data and the model assembled from it."""

@@ -1,0 +1,371 @@
+"""The aircraft model: the architecture assembled into one compiled right-hand side, flown over the mission.
+
+:class:`AircraftModel` builds every instance of the architecture (built-in models compiled, plugin
+models in their slots), lays out the states, trims the engines, settles the thermal systems at the
+first waypoint, integrates the mission with the compiled NDF integrator, and samples every output
+channel from the same kernel on the output grid — one model, written once.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..components import components
+from ..components import kernel
+from ..core.channels import Channel, all_channels
+from ..core.errors import ModelError, SimulationError
+from ..core.faults import FaultMonitor
+from ..core.results import Result
+from ..framework.assembly import Architecture, Plan, assemble
+from ..solver.integrate import SolverSettings, integrate
+from ..solver.ndf import rhs_columns, share, unshare
+from .architecture import DEFAULT
+
+_IDS = itertools.count()
+
+
+@dataclass
+class BuildContext:
+    """What components get while being built: the model catalog (built-ins and plugins), the fault
+    monitor of plugin guards, the pump and turbomachine maps, and what earlier instances set."""
+
+    catalog: object
+    monitor: FaultMonitor
+    pump_maps: dict
+    turbo_maps: dict
+    mission: object = None
+    _models: dict = field(default_factory=dict)
+
+    def model(self, params, prefix: str, maps=None):
+        """The model ``<prefix>.model`` names, built once per instance prefix."""
+        if prefix not in self._models:
+            self._models[prefix] = self.catalog.build(params, prefix, maps, monitor=self.monitor)
+        return self._models[prefix]
+
+    def fluid(self, name: str):
+        return self.catalog.fluid(name)
+
+
+class CompiledRHS:
+    """dY/dt of a plan, both as the integrator's compiled context (``compiled_rhs``) and as a Python
+    function ``(t, Y) -> F`` (Y (n,) or (n, k); for the sparsity probe and :func:`ttt_cli.ode_problem`)."""
+
+    def __init__(self, model: "AircraftModel", t_fixed: float | None = None, freeze=None):
+        self.model = model
+        plan = model.plan
+        self.freeze = np.zeros(plan.n_states, dtype=np.int64) if freeze is None else np.asarray(freeze, np.int64)
+        self.tfix = np.array([np.nan if t_fixed is None else float(t_fixed)])
+        self.tcache = np.zeros(2 + plan.time_rows.size)
+        self._shared: list = []
+        self.compiled_rhs = self._context(64)
+
+    def _context(self, k: int) -> tuple:
+        m, p = self.model, self.model.plan
+        S, cap, tb = np.zeros((p.n_signals, max(k, 1))), np.zeros((1, 1)), np.zeros(1)
+        if p.slots:
+            share(S, cap, tb)
+            self._shared += [S, cap, tb]
+        return (S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub, p.order_der,
+                p.time_rows, p.const_rows, p.const_vals, self.tcache, self.freeze, m.wk, m.eng,
+                cap, m.model_id, 0, tb, self.tfix)
+
+    def __del__(self):
+        unshare(*getattr(self, "_shared", ()))
+
+    def __call__(self, t, y):
+        Y = np.ascontiguousarray(np.asarray(y, float).reshape(y.shape[0], -1))
+        F = np.empty_like(Y)
+        ctx = self.compiled_rhs if Y.shape[1] <= self.compiled_rhs[0].shape[1] else self._context(Y.shape[1])
+        share(Y, F)
+        try:
+            rhs_columns(ctx, float(t), Y, F)
+        finally:
+            unshare(Y, F)
+        return F.reshape(y.shape)
+
+
+class AircraftModel:
+    """Assembles the architecture's instances into one ODE and runs the mission."""
+
+    def __init__(self, params, models, architecture: Architecture = DEFAULT):
+        """``models``: what builds the models and fluids the parameters name (a
+        :class:`~ttt_cli.plugins.catalog.ModelCatalog`; :func:`ttt_cli.api.build_model` passes the
+        process's plugin set). The core never looks plugins up itself."""
+        from ..core.maps import map_from_rows
+        self.params = params
+        self.monitor = FaultMonitor()
+        t = params.table("PumpMaps")
+        pmaps = {name: map_from_rows(t["speed"][ix], t["pressure_ratio"][ix], t["flow"][ix])
+                 for name, ix in t.groups("pump").items()}
+        t = params.table("TurboMaps")
+        tmaps = {name: map_from_rows(t["speed"][ix], t["pressure_ratio"][ix], t["corrected_flow"][ix],
+                                     t["efficiency"][ix]) for name, ix in t.groups("machine").items()}
+        self.context = BuildContext(models, self.monitor, pmaps, tmaps)
+        self.architecture = architecture
+        self.plan: Plan = assemble(architecture, params, components(), self.context)
+        declared = all_channels()
+        self.channels: tuple[Channel, ...] = tuple(declared[c] for c in architecture.channels)
+        self.settings = SolverSettings(rtol=params["general.rtol"], atol_scale=params["general.atol_scale"],
+                                       max_step_s=params["general.max_step"],
+                                       output_step_s=params["general.output_step"])
+        self.settle_time_s = params["general.settle_time"]
+        self.mission = self.context.mission
+        self.model_id = next(_IDS)
+        nmax = max([b.params[0] for b in self.plan.built if b.kind.name == "heat_exchanger" and b.kind.code]
+                   + [len(b.states) for b in self.plan.built] + [1])
+        self.wk = np.zeros((7, max(int(nmax), 25)))
+        self.eng = np.zeros((25, 2))
+        self._slots = {i: (adaptor, int(self.plan.st_off[i]), self.plan.io[self.plan.io_off[i]:self.plan.io_off[i + 1]])
+                       for i, adaptor in self.plan.slots}
+        if self._slots:
+            kernel.SLOTS[self.model_id] = self._slot
+        self.slices = {n: self.plan.states_of(n) for n, b in zip(self.plan.names, self.plan.built) if b.states}
+        self.rhs = CompiledRHS(self)
+
+    def __del__(self):
+        kernel.SLOTS.pop(getattr(self, "model_id", None), None)
+
+    def _slot(self, inst, phase, k, tv, Y, F, S, cap):
+        adaptor, so, io = self._slots[inst]
+        self.monitor.t = tv if tv.shape[0] > 1 else float(tv[0])
+        adaptor(phase, k, tv, Y, F, S, so, io, cap)
+
+    @property
+    def n_states(self) -> int:
+        return self.plan.n_states
+
+    @property
+    def state_specs(self):
+        return self.plan.state_specs
+
+    def state_scales(self) -> np.ndarray:
+        return np.array([st.scale for st in self.state_specs])
+
+    def evaluate(self, t, Y, want_cap: bool = False, only=None):
+        """(dY/dt, S, cap) for states Y (n, k) at times t (scalar or (k,)): every signal of the plan
+        (``only``: just these instances of the derivative phase, in causal order)."""
+        Y = np.ascontiguousarray(np.asarray(Y, float).reshape(self.n_states, -1))
+        K = Y.shape[1]
+        F = np.empty_like(Y)
+        p = self.plan
+        S = np.zeros((p.n_signals, K))
+        cap = np.zeros((p.n_states, K)) if want_cap else np.zeros((1, 1))
+        tv = np.ascontiguousarray(np.broadcast_to(np.asarray(t, float), (K,)) if np.ndim(t) else [float(t)],
+                                  dtype=np.float64)
+        order = p.order_der if only is None else np.array([i for i in p.order_der if p.names[i] in only],
+                                                           dtype=np.int64)
+        share(tv, Y, F, S, cap)
+        try:
+            kernel.evaluate(tv, Y, F, S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub,
+                            order, p.time_rows, p.const_rows, p.const_vals, np.zeros(2 + p.time_rows.size),
+                            np.zeros(p.n_states, dtype=np.int64), self.wk, self.eng, cap, want_cap, self.model_id)
+        finally:
+            unshare(tv, Y, F, S, cap)
+        return F, S, cap
+
+    def signal(self, S, name: str) -> np.ndarray:
+        ref = self.architecture.channels.get(name, name)
+        if isinstance(ref, str) and ref.startswith("param:"):
+            return np.full(S.shape[1], float(self.params[ref[6:]]))
+        return S[self.plan.rows[ref]]
+
+    # --- initial state ---------------------------------------------------------------------------------
+    def initial_state(self) -> np.ndarray:
+        """The architecture's initial states, the engines trimmed to the demand at t = 0."""
+        from ..components.engine.component import trim
+        y0 = self.plan.y0.copy()
+        _, S, _ = self.evaluate(0.0, y0[:, None], only={"vehicle"})     # the demand needs no engine state
+        sl = self.slices["engine"]
+        sig = lambda n: float(S[self.plan.rows[n], 0])   # noqa: E731
+        model = self.context.model(self.params, "engine")
+        y0[sl] = trim(model, np.array([sig("environment.ambient_temp")]), np.array([sig("environment.ambient_pressure")]),
+                      np.array([sig("environment.mach")]), sig("vehicle.thrust_demand"), self.plan.counts["engine"])
+        return y0
+
+    def _settled_initial_state(self, scales) -> tuple[np.ndarray, dict]:
+        """Trim the thermal systems at the first waypoint: integrate with the flight condition frozen at
+        t = 0 and the fuel (mass and bulk temperature, which are inputs) held, for ``settle_time``."""
+        y0 = self.initial_state()
+        if self.settle_time_s <= 0:
+            return y0, {}
+        frozen = np.zeros(self.n_states, dtype=np.int64)
+        sl = self.slices["fuel"]
+        frozen[sl.start:sl.start + 2] = 1
+        fun = CompiledRHS(self, t_fixed=0.0, freeze=frozen)
+        settings = SolverSettings(rtol=self.settings.rtol, atol_scale=self.settings.atol_scale,
+                                  max_step_s=self.settle_time_s, output_step_s=self.settle_time_s)
+        self.monitor.phase = "settle"
+        try:
+            _, Y, stats = self._integrate(fun, y0, self.settle_time_s, scales, settings, where="settle time")
+        except SimulationError as exc:
+            exc.partial, exc.t_s = None, 0.0    # settle-time samples are no mission time series
+            raise
+        finally:
+            self.monitor.phase = None
+        return Y[:, -1].copy(), stats.as_dict()
+
+    def _integrate(self, fun, y0, t_end, scales, settings, progress=None, where="mission time"):
+        """:func:`integrate`, with the plugin models' non-finite outputs held back while the solver may
+        still recover (a smaller step), and reported instead of the solver's message when it cannot."""
+        names = [st.name for st in self.state_specs]
+        mon = self.monitor
+        if not mon.active:
+            return integrate(fun, y0, t_end, scales, settings, progress, names, where)
+
+        def accepted(t):
+            mon.step_accepted()
+            if progress is not None:
+                progress(t)
+
+        mon.defer = True
+        try:
+            return integrate(fun, y0, t_end, scales, settings, accepted, names, where, steps_per_call=1)
+        except SimulationError as exc:
+            fault = mon.pending
+            if fault is None or isinstance(exc, ModelError):
+                raise
+            fault.partial = exc.partial
+            raise fault from exc
+        finally:
+            mon.defer, mon.pending = False, None
+
+    # --- the mission -----------------------------------------------------------------------------------
+    def run(self, progress=None) -> Result:
+        t_end = self.mission.duration_s
+        scales = self.state_scales()
+        t_grid = Y = None
+        try:
+            y0, settle_stats = self._settled_initial_state(scales)
+            cb = None if progress is None else (lambda t: progress(t, t_end))
+            t_grid, Y, stats = self._integrate(self.rhs, y0, t_end, scales, self.settings, cb)
+            return self.result_from_states(t_grid, Y, {"solver": stats.as_dict(), "settle_solver": settle_stats})
+        except SimulationError as exc:
+            if exc.result is None:
+                try:
+                    exc.result = self._partial_result(exc, t_grid, Y)
+                except Exception:  # noqa: BLE001 - the partial record must never hide the failure itself
+                    pass
+            raise
+
+    def result_from_states(self, t_grid, Y, meta=None) -> Result:
+        """Every output channel, the energy ledger and the run warnings for states Y (n, m) at t_grid."""
+        t_grid = np.asarray(t_grid, float)
+        dY, S, cap = self.evaluate(t_grid, Y, want_cap=True)
+        ts = self._channels(t_grid, S)
+        meta = dict(meta or {}, states=[st.name for st in self.state_specs],
+                    energy_ledger=self._ledger(t_grid, np.asarray(Y, float), dY, S, cap),
+                    warnings=self._warnings(ts, S))
+        return Result(ts, self.channels, meta)
+
+    def _channels(self, t_grid, S) -> dict:
+        data = {"time_s": t_grid}
+        for c in self.channels:
+            data[c.name("si")] = np.array(self.signal(S, c.base), dtype=float)
+        return data
+
+    def ode_problem(self):
+        """The mission as an :class:`~ttt_cli.solver.problem.ODEProblem` (settled y0, tolerances,
+        output grid, a Jacobian on the detected sparsity, and ``result(t, Y)``)."""
+        from ..solver.problem import ODEProblem
+        scales = self.state_scales()
+        y0, _ = self._settled_initial_state(scales)
+        t_end = self.mission.duration_s
+        step = self.settings.output_step_s
+        t_eval = np.arange(int(np.floor(t_end / step + 1e-9)) + 1) * step
+        specs = self.state_specs
+        return ODEProblem(fun=self.rhs, y0=y0, t_span=(0.0, float(t_end)), t_eval=t_eval,
+                          state_names=[st.name for st in specs], state_units=[st.unit for st in specs],
+                          rtol=self.settings.rtol, atol=self.settings.atol_scale * scales, scales=scales,
+                          result=self.result_from_states)
+
+    def _partial_result(self, exc: SimulationError, t_grid, Y) -> Result:
+        """The run up to the failure, for the run folder: the output channels where they can still be
+        computed, else the raw states."""
+        if exc.partial is not None:
+            t, Yp = exc.partial
+        elif t_grid is not None and exc.t_s is not None:     # failed while sampling the finished run
+            keep = t_grid < exc.t_s
+            t, Yp = t_grid[keep], Y[:, keep]
+        elif t_grid is not None:
+            t, Yp = t_grid, Y
+        else:
+            t, Yp = np.empty(0), np.empty((self.n_states, 0))
+        specs = self.state_specs
+        meta = {"states": [st.name for st in specs], "error": exc.record(), "partial": True, "warnings": []}
+        if t.size:
+            try:
+                return Result(self._channels(t, self.evaluate(t, Yp)[1]), self.channels, meta)
+            except Exception:   # noqa: BLE001 - the model that failed may fail again here: keep the states
+                pass
+        cols = {"time_s": t}
+        chans = []
+        for i, st in enumerate(specs):
+            suffix = "" if st.unit == "-" else st.unit.replace("/", "_per_")
+            chans.append(Channel(st.name, suffix, suffix, st.description))
+            cols[chans[-1].name("si")] = Yp[i]
+        return Result(cols, tuple(chans), meta)
+
+    # --- checks ----------------------------------------------------------------------------------------
+    def _ledger(self, t, Y, dY, S, cap) -> dict:
+        """Mission energy totals (MJ) per ledger category and the closure error; plus the stored energy
+        recomputed from the state trajectories (Σ C ΔT) as an independent check of the integration."""
+        def total(sig):
+            return float(np.trapezoid(S[self.plan.rows[sig]], t)) / 1e6
+        out = {}
+        for cat in sorted(self.plan.ledger):
+            if not cat.startswith("stored"):
+                out[cat] = total(f"energy.{cat}")
+        gen, leave, stored = total("energy.generated"), total("energy.leaving"), total("energy.stored_rate")
+        closure = (gen - leave - stored) / gen if gen else 0.0
+        out.update(generated_MJ=gen, leaving_MJ=leave, stored_change_MJ=stored, closure_error=closure,
+                   **self._thermal_storage_check(t, Y, dY, cap))
+        return out
+
+    def _thermal_storage_check(self, t, Y, dY, cap) -> dict:
+        """Energy stored in the thermal nodes two ways: Σ∫C dT/dt dt from the derivatives, and
+        Σ∫C dT from the state trajectory. They agree when the output states follow the equations
+        (an independent check of the integration, not of the bookkeeping)."""
+        w = np.ones(self.n_states)
+        for name, sl in self.slices.items():
+            w[sl] = self.plan.counts[name]
+        c = cap * w[:, None]
+        from_rates = float(np.trapezoid((c * dY).sum(axis=0), t)) if t.size > 1 else 0.0
+        from_states = float(np.sum(0.5 * (c[:, 1:] + c[:, :-1]) * np.diff(Y, axis=1)))
+        scale = max(abs(from_rates), abs(from_states), 1.0)
+        return {"thermal_stored_from_rates_MJ": from_rates / 1e6, "thermal_stored_from_states_MJ": from_states / 1e6,
+                "thermal_storage_mismatch": (from_states - from_rates) / scale}
+
+    def _warnings(self, ts: dict[str, np.ndarray], S) -> list[str]:
+        out = []
+        low = ts["fuel_mass_kg"] < 0
+        if low.any():
+            out.append(f"fuel exhausted at t = {ts['time_s'][np.argmax(low)]:.0f} s: the mission needs more fuel")
+        short = ts["thrust_demand_N"] > ts["thrust_max_N"] * 1.001
+        if short.any():
+            out.append(f"demanded thrust exceeds the maximum available for {int(short.sum())} output samples "
+                       f"(first at t = {ts['time_s'][np.argmax(short)]:.0f} s): the schedule is not flyable there")
+        if np.any(S[self.plan.rows["fuel.pump_shortfall"]] > 0):
+            out.append("engine fuel pumps deliver less than the engines burn at some times: pump map too small")
+        out += self._fluid_range_warnings(ts)
+        return out
+
+    def _fluid_range_warnings(self, ts) -> list[str]:
+        """Fluid properties clamp outside their fits; say so once per fluid and channel."""
+        out = []
+        p, f = self.params, self.context.fluid
+        checks = [(f(p["fuel.fluid"]), ["fuel_tank_temp_K", "fuel_to_engine_temp_K", "hx_pao_fuel_b_out_temp_K",
+                                         "hx_oil_fuel_b_out_temp_K"]),
+                  (f(p["oil.fluid"]), ["engine_oil_temp_K", "hx_oil_fuel_a_out_temp_K"]),
+                  (f(p["pao.fluid"]), ["pao_temp_K", "lca_supply_temp_K", "hx_pao_fuel_a_out_temp_K"]),
+                  (f("air"), ["hx_loop_fan_a_out_temp_K", "hx_pao_air_b_out_temp_K", "ipp_cold_air_temp_K"])]
+        for fluid, cols in checks:
+            for c in cols:
+                if c not in ts:
+                    continue
+                lo, hi = float(ts[c].min()), float(ts[c].max())
+                if lo < fluid.t_min_K or hi > fluid.t_max_K:
+                    out.append(f"{fluid.name}: {c} spans {lo:.1f}-{hi:.1f} K, outside the property fit "
+                               f"{fluid.t_min_K:.0f}-{fluid.t_max_K:.0f} K; properties were clamped there")
+        return out

@@ -1,0 +1,22 @@
+"""Aircraft components: one folder per kind, each with its compiled physics (the only copy) and its
+component specification (signals, states, parameters packed for the kernel, energy flows).
+
+:data:`COMPONENTS` maps the component names the architecture uses to their specifications.
+"""
+from __future__ import annotations
+
+
+def components() -> dict:
+    from .engine.component import ENGINE, ENGINE_LIMITS
+    from .environment.component import FLIGHT
+    from .fuel.component import FUEL_SYSTEM
+    from .heat_exchange.component import HEAT_EXCHANGER
+    from .ipp.component import IPP
+    from .loads.component import HEAT_LOADS
+    from .oil.component import OIL_LOOP
+    from .pao.component import PAO_LOOP
+    from .pumps.component import PUMP
+    from .ram_air.component import RAM_AIR
+    from .vehicle.component import VEHICLE
+    return {c.name: c for c in (FLIGHT, HEAT_LOADS, ENGINE_LIMITS, ENGINE, VEHICLE, PUMP, FUEL_SYSTEM, OIL_LOOP,
+                                PAO_LOOP, IPP, HEAT_EXCHANGER, RAM_AIR)}

@@ -1,0 +1,113 @@
+"""The engines: ``engine.count`` identical engines on one schedule (the ``engine`` model slot).
+
+Two instances share the slot's model: ``engine_limits`` (idle and maximum speed, thrust and fuel
+flow at the flight condition: a function of mission time only, computed once per solver time) and
+``engine`` (spool speed and controller integrator). The built-in turbofan runs compiled; any other
+engine model is called through its protocol methods, once per evaluation for all solver columns.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...core.engine import EngineLimits
+from ...core.system_base import StateSpec
+from ...framework.assembly import Built, Kind
+from . import physics as ph
+from .model import Turbofan
+
+LIMITS_KIND = Kind("engine_limits", 4, ("ambient_temp", "ambient_pressure", "mach"), (),
+                   ("idle_speed", "max_speed", "idle_thrust", "max_thrust", "idle_fuel_flow", "max_fuel_flow"),
+                   time_only=True)
+ENGINE_KIND = Kind("engine", 5, ("ambient_temp", "ambient_pressure", "mach", "thrust_demand", "idle_speed",
+                                 "max_speed", "idle_thrust", "max_thrust", "idle_fuel_flow", "max_fuel_flow"), (),
+                   ("net_thrust", "fuel_flow", "fuel_flow_total", "thrust", "thrust_max", "spool_speed_pct",
+                    "spool_speed", "bleed_pressure", "bleed_temp", "fan_bypass_temp", "fan_bypass_pressure",
+                    "fan_bypass_flow", "turbine_inlet_temp", "fan_bearing_temp", "compressor_bearing_temp",
+                    "hpt_bearing_temp", "lpt_bearing_temp"))
+
+
+def _compiled(model) -> bool:
+    return type(model) is Turbofan
+
+
+class EngineLimitsComponent:
+    name = "engine_limits"
+
+    def build(self, inst, params, ctx) -> Built:
+        model = ctx.model(params, "engine")
+        if _compiled(model):
+            d = model.design
+            return Built(LIMITS_KIND, np.concatenate([[d.design_corrected_airflow_kg_s], d._kernel_params,
+                                                      d._limit_params]))
+        return Built(Kind(LIMITS_KIND.name, 0, LIMITS_KIND.inputs, (), LIMITS_KIND.outputs, True),
+                     np.zeros(1), plugin=_LimitsSlot(model))
+
+
+class EngineComponent:
+    name = "engine"
+
+    def build(self, inst, params, ctx) -> Built:
+        model = ctx.model(params, "engine")
+        count = int(params["engine.count"])
+        states = (StateSpec("engine.spool_speed", "-", 1.0, "physical spool speed, fraction of SLS military speed"),
+                  StateSpec("engine.fuel_integrator", "kg/s", model.design_fuel_flow_kg_s,
+                            "thrust controller integrator (fuel flow of one engine)"))
+        y0 = np.array([1.0, model.design_fuel_flow_kg_s])      # trimmed by the aircraft once assembled
+        if _compiled(model):
+            d, g = model.design, model.gains
+            p = np.concatenate([[count, d.design_corrected_airflow_kg_s, d.spool_time_constant_s, g.kp, g.ki_1_s,
+                                 g.tracking_time_s, model.sls_thrust_N, model.design_fuel_flow_kg_s], d._kernel_params])
+            return Built(ENGINE_KIND, p, states, y0)
+        return Built(Kind(ENGINE_KIND.name, 0, ENGINE_KIND.inputs, (), ENGINE_KIND.outputs), np.zeros(1), states, y0,
+                     plugin=_EngineSlot(model, count))
+
+
+def trim(model, cond_T0, cond_p0, cond_M, demand_N: float, count: int) -> np.ndarray:
+    """(spool speed, integrator) whose steady thrust meets ``demand_N`` (all engines) at a flight condition."""
+    lim = model.limits(cond_T0, cond_p0, cond_M)
+    speeds = np.linspace(float(np.ravel(lim.idle_speed)[0]), float(np.ravel(lim.max_speed)[0]), 2001)
+    st = model.state(speeds, cond_T0, cond_p0, cond_M)
+    thrust = np.asarray(st.net_thrust_N)
+    target = np.clip(demand_N / count, thrust[0], thrust[-1])
+    n0 = float(np.interp(target, thrust, speeds))
+    return np.array([n0, float(np.interp(n0, speeds, st.fuel_flow_kg_s))])
+
+
+class _LimitsSlot:
+    """A plugin engine's ``limits`` on the slot's signal rows."""
+
+    def __init__(self, model):
+        self.model = model
+
+    def __call__(self, phase, k, t, Y, F, S, so, io, cap):
+        lim = self.model.limits(S[io[0], :k], S[io[1], :k], S[io[2], :k])
+        for j, v in enumerate(lim[:6]):
+            S[io[3 + j], :k] = v
+
+
+class _EngineSlot:
+    """A plugin engine's ``state``, ``thrust_controller`` and ``spool_speed_rate`` on the slot's rows."""
+
+    def __init__(self, model, count: int):
+        self.model = model
+        self.count = count
+
+    def __call__(self, phase, k, t, Y, F, S, so, io, cap):
+        r = [S[i, :k] for i in io[:10]]
+        t0, p0, m, demand = r[0], r[1], r[2], r[3]
+        lim = EngineLimits(*r[4:10])
+        n, integ = Y[so, :k], Y[so + 1, :k]
+        st = self.model.state(n, t0, p0, m)
+        wf, d_integ = self.model.thrust_controller(demand / self.count, st.net_thrust_N, integ, lim)
+        F[so, :k] = self.model.spool_speed_rate(n, wf, t0, p0, m, lim.idle_speed, lim.max_speed)
+        F[so + 1, :k] = d_integ
+        c = self.count
+        out = (st.net_thrust_N, wf, c * wf, c * st.thrust_N, c * np.maximum(lim.max_thrust_N, 0.0), 100.0 * n, n,
+               st.Pt3_Pa, st.Tt3_K, st.Tt13_K, st.Pt13_Pa, st.bypass_airflow_kg_s, st.Tt4_K, st.fan_bearing_K,
+               st.compressor_bearing_K, st.hpt_bearing_K, st.lpt_bearing_K)
+        for j, v in enumerate(out):
+            S[io[10 + j], :k] = v
+
+
+ENGINE_LIMITS = EngineLimitsComponent()
+ENGINE = EngineComponent()

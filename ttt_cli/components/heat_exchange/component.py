@@ -1,0 +1,74 @@
+"""A two-stream heat exchanger (the ``hx.<name>`` model slot) between the streams the architecture
+connects to its ``a`` and ``b`` inputs (flow, temperature, pressure of each).
+
+``count`` identical exchangers in parallel (one per engine) share one set of states; their energy
+flows count ``count`` times in the ledger.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...core.fluids import Fluid
+from ...core.heat_exchanger import CounterflowHeatExchanger
+from ...core.system_base import StateSpec
+from ...framework.assembly import Built, Kind
+from ..packing import Packer
+from . import physics as ph
+
+KIND = Kind("heat_exchanger", 12, ("a_flow", "a_temp", "a_pressure", "b_flow", "b_temp", "b_pressure"),
+            ("a_out_temp", "b_out_temp"), ("heat_to_a", "heat_to_b", "wall_to_a", "wall_to_b", "stored_W"))
+
+
+class HeatExchanger:
+    name = "heat_exchanger"
+
+    def build(self, inst, params, ctx) -> Built:
+        model = ctx.model(params, inst.name)
+        t0 = params[inst.options["initial_temp"]] if isinstance(inst.options.get("initial_temp"), str) \
+            else float(inst.options.get("initial_temp", 300.0))
+        states = tuple(StateSpec(f"{inst.name}.{s}", "K", 300.0, f"{inst.name} exchanger node temperature")
+                       for s in model.state_names())
+        y0 = np.asarray(model.initial_state(t0), float)
+        energy = {"stored_exchangers": "stored_W"}
+        if (type(model) is CounterflowHeatExchanger and type(model.fluid_a) is Fluid
+                and type(model.fluid_b) is Fluid):
+            pk = Packer(ph.N_FIXED)
+            for slot, v in ((ph.N, model.n_nodes), (ph.RE_PER_MDOT_MU, model._re_per_mdot_mu),
+                            (ph.AREA_OVER_D, model._area_over_d), (ph.WALL_CAP, model._wall_capacity_J_K),
+                            (ph.VOL_A, model._volume_a_node_m3), (ph.VOL_B, model._volume_b_node_m3)):
+                pk[slot] = v
+            pk.block(ph.FLUID_A, model.fluid_a._pack)
+            pk.block(ph.FLUID_B, model.fluid_b._pack)
+            return Built(KIND, pk.array(), states, y0, energy=energy)
+        return Built(Kind(KIND.name, 0, KIND.inputs, KIND.published, KIND.outputs), np.zeros(1), states, y0,
+                     energy=energy, plugin=_ExchangerSlot(model, len(states)))
+
+
+class _ExchangerSlot:
+    """A plugin exchanger's protocol on the slot's rows: ``outlet_temperatures`` when the states are
+    published, ``derivatives`` (and ``capacitances_J_K`` for the storage check) afterwards."""
+
+    def __init__(self, model, n_states: int):
+        self.model = model
+        self.n = n_states
+
+    def __call__(self, phase, k, t, Y, F, S, so, io, cap):
+        x = Y[so:so + self.n, :k]
+        if phase == 1:
+            ta, tb = self.model.outlet_temperatures(x)
+            S[io[6], :k] = ta
+            S[io[7], :k] = tb
+            return
+        r = [S[i, :k] for i in io[:6]]
+        dx, out = self.model.derivatives(x, r[0], r[1], r[3], r[4], r[2], r[5])
+        F[so:so + self.n, :k] = dx
+        S[io[8], :k] = out.heat_to_a_W
+        S[io[9], :k] = out.heat_to_b_W
+        S[io[10], :k] = getattr(out, "heat_wall_to_a_W", np.nan)
+        S[io[11], :k] = getattr(out, "heat_wall_to_b_W", np.nan)
+        S[io[12], :k] = out.stored_energy_rate_W
+        if cap is not None:
+            cap[so:so + self.n, :k] = self.model.capacitances_J_K(x, r[2], r[5])
+
+
+HEAT_EXCHANGER = HeatExchanger()

@@ -1,0 +1,184 @@
+"""The compiled interpreter of an assembled aircraft (:class:`ttt_cli.framework.assembly.Plan`).
+
+One call evaluates K columns (solver states or output samples): constants, then the mission-time-only
+instances (once per distinct time, cached across calls), then every instance's published signals,
+then the derivatives in causal order. A plugin slot (code 0) is handed to Python (:data:`SLOTS`) once
+per phase for all K columns, between compiled segments. It is registered as the integrator's compiled
+right-hand side, so with built-in models no Python runs during an integration.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, objmode, types
+
+from ..solver import ndf
+from .engine import physics as engine
+from .environment import physics as env
+from .fuel import physics as fuel
+from .heat_exchange import physics as hx
+from .ipp import physics as ipp
+from .loads import physics as loads
+from .math import physics as mth
+from .oil import physics as oil
+from .pao import physics as pao
+from .pumps import physics as pumps
+from .ram_air import physics as ram
+from .vehicle import physics as vehicle
+
+PLUGIN, ENVIRONMENT, HEAT_LOADS, VEHICLE, ENGINE_LIMITS, ENGINE, PUMP, FUEL, OIL, PAO, IPP, SUM, HX, RAM = range(14)
+TIME, PUBLISH, DERIV = 0, 1, 2
+
+SLOTS: dict = {}
+"""Python side of plugin slots by model id: ``SLOTS[id](instance, phase, k, t, Y, F, S, cap)``."""
+
+
+def _slot(model_id, inst, phase, k, a_tv, a_Y, a_F, a_S, a_cap, want_cap):
+    arr = ndf.SHARED
+    SLOTS[model_id](int(inst), int(phase), int(k), arr[a_tv], arr[a_Y], arr[a_F], arr[a_S],
+                    arr[a_cap] if want_cap else None)
+
+
+@njit(cache=True, error_model="numpy")
+def _python_slot(model_id, inst, phase, k, tv, Y, F, S, cap, want_cap):
+    # the arrays go to Python by address (ndf.SHARED): an objmode call that passes arrays costs every
+    # evaluation ~100 µs, taken or not
+    a_tv, a_Y, a_F, a_S, a_cap = tv.ctypes.data, Y.ctypes.data, F.ctypes.data, S.ctypes.data, cap.ctypes.data
+    with objmode():
+        _slot(model_id, inst, phase, k, a_tv, a_Y, a_F, a_S, a_cap, want_cap)
+
+
+@njit(cache=True, error_model="numpy")
+def _one(code, phase, k, tv, Y, F, S, so, io, P, wk, eng, cap, want_cap):
+    """Instance ``code`` in ``phase`` for columns 0..k-1 (time ``tv[0]`` for all, or ``tv[c]``)."""
+    same = tv.shape[0] == 1
+    if phase == TIME:
+        if code == ENVIRONMENT:
+            for c in range(k):
+                env.flight_condition(c, tv[0] if same else tv[c], S, io, P)
+        elif code == HEAT_LOADS:
+            for c in range(k):
+                loads.heat_loads(c, tv[0] if same else tv[c], S, io, P)
+        elif code == ENGINE_LIMITS:
+            for c in range(k):
+                engine.engine_limits(c, S, io, P, eng)
+        elif code == RAM:
+            for c in range(k):
+                ram.ram_air(c, S, io, P)
+    elif phase == PUBLISH:
+        for c in range(k):
+            if code == HX:
+                hx.hx_publish(c, Y, S, so, io, P)
+            elif code == FUEL:
+                fuel.fuel_publish(c, Y, S, so, io)
+            elif code == OIL:
+                oil.oil_publish(c, Y, S, so, io)
+            elif code == PAO:
+                pao.pao_publish(c, Y, S, so, io)
+            elif code == IPP:
+                ipp.ipp_publish(c, Y, S, so, io)
+    elif code == HX:
+        for c in range(k):
+            hx.counterflow(c, Y, F, S, so, io, P, wk, cap, want_cap)
+    elif code == SUM:
+        for c in range(k):
+            mth.weighted_sum(c, S, io, P)
+    elif code == PUMP:
+        for c in range(k):
+            pumps.map_pump(c, S, io, P)
+    elif code == ENGINE:
+        for c in range(k):
+            engine.engine(c, Y, F, S, so, io, P, eng)
+    elif code == VEHICLE:
+        for c in range(k):
+            vehicle.vehicle(c, S, io, P)
+    elif code == FUEL:
+        for c in range(k):
+            fuel.fuel_system(c, Y, F, S, so, io, P, cap, want_cap)
+    elif code == OIL:
+        for c in range(k):
+            oil.oil_loop(c, Y, F, S, so, io, P, cap, want_cap)
+    elif code == PAO:
+        for c in range(k):
+            pao.pao_loop(c, Y, F, S, so, io, P, cap, want_cap)
+    elif code == IPP:
+        for c in range(k):
+            ipp.ipp(c, Y, F, S, so, io, P, wk[6], cap, want_cap)
+
+
+@njit(cache=True, error_model="numpy")
+def _phase(phase, order, k, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap, model_id):
+    """Instances ``order`` for columns 0..k-1: compiled ones here, plugin slots in Python (all columns
+    in one call)."""
+    for q in range(order.shape[0]):
+        m = order[q]
+        if codes[m] == PLUGIN:
+            _python_slot(model_id, m, phase, k, tv, Y, F, S, cap, want_cap)
+        else:
+            _one(codes[m], phase, k, tv, Y, F, S, st_off[m], io[io_off[m]:io_off[m + 1]], P[p_off[m]:p_off[m + 1]],
+                 wk, eng, cap, want_cap)
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate(tv, Y, F, S, codes, st_off, io_off, io, p_off, P, order_time, order_pub, order_der, time_rows,
+             const_rows, const_vals, tcache, freeze, wk, eng, cap, want_cap, model_id):
+    """F = dY/dt for the K columns of Y at times ``tv`` (length 1: one time for all columns, or K);
+    every signal into S[:, :K]; with ``want_cap`` each state's heat capacity into ``cap`` (J/K)."""
+    K = Y.shape[1]
+    for r in range(const_rows.shape[0]):
+        for c in range(K):
+            S[const_rows[r], c] = const_vals[r]
+    nt = time_rows.shape[0]
+    if tv.shape[0] == 1:
+        if tcache[0] == 1.0 and tcache[1] == tv[0]:
+            for r in range(nt):
+                S[time_rows[r], 0] = tcache[2 + r]
+        else:
+            _phase(TIME, order_time, 1, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+                   model_id)
+            for r in range(nt):
+                tcache[2 + r] = S[time_rows[r], 0]
+            tcache[1] = tv[0]
+            tcache[0] = 1.0 if tv[0] == tv[0] else 0.0
+        for r in range(nt):
+            v = S[time_rows[r], 0]
+            for c in range(1, K):
+                S[time_rows[r], c] = v
+    else:
+        _phase(TIME, order_time, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+               model_id)
+    _phase(PUBLISH, order_pub, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+           model_id)
+    _phase(DERIV, order_der, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+           model_id)
+    for i in range(freeze.shape[0]):
+        if freeze[i] != 0:
+            for c in range(K):
+                F[i, c] = 0.0
+
+
+N_CTX = 22
+
+
+def _aircraft_rhs(ctx, t, Y, F):
+    tb = ctx[20]
+    tf = ctx[21]
+    tb[0] = t if tf[0] != tf[0] else tf[0]
+    evaluate(tb, Y, F, ctx[0], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], ctx[7], ctx[8], ctx[9], ctx[10],
+             ctx[11], ctx[12], ctx[13], ctx[14], ctx[15], ctx[16], ctx[17], False, ctx[18])
+
+
+def _is_aircraft(ctx) -> bool:
+    return isinstance(ctx, types.BaseTuple) and len(ctx) == N_CTX
+
+
+ndf.COMPILED_RHS.append((_is_aircraft, _aircraft_rhs))
+
+
+def kernels_cached() -> bool | None:
+    """True when numba's cache holds the compiled integrator and interpreter for the current source (a
+    run only loads them), False when the next run compiles them (once per machine and version), None
+    when it cannot tell (numba's cache internals are not public API)."""
+    try:
+        return all(bool(f._cache._cache_file._load_index()) for f in (evaluate, ndf.advance))
+    except Exception:  # noqa: BLE001 - only a hint for the user
+        return None

@@ -1,0 +1,26 @@
+"""Heat loads: the HeatLoads sheet's tables, each into one sink (PAO loop, fuel tank, cockpit air)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...framework.assembly import Built, Kind
+from . import physics as ph
+
+KIND = Kind("heat_loads", 2, (), (), ("to_pao", "to_fuel", "to_air", "reps", "hpeas", "total"), time_only=True)
+
+
+class HeatLoads:
+    name = "heat_loads"
+
+    def build(self, inst, params, ctx) -> Built:
+        t = params.table("HeatLoads")
+        parts = []
+        groups = t.groups("load")
+        for _, ix in groups.items():
+            times, heat = np.asarray(t["time"][ix], float), np.asarray(t["heat"][ix], float)
+            parts.append(np.concatenate([[ph.SINKS.index(t["sink"][ix[0]]), ph.SYSTEMS.index(t["system"][ix[0]]),
+                                          times.size], times, heat]))
+        return Built(KIND, np.concatenate([[len(groups)]] + parts), energy={"gen_loads": "total"})
+
+
+HEAT_LOADS = HeatLoads()

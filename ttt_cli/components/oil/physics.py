@@ -1,0 +1,34 @@
+"""Engine oil loop (one engine; ``count`` identical): a sump node heated through conductances by the
+four bearing stations, cooled by the oil pumped through the oil/fuel exchanger."""
+from __future__ import annotations
+
+from numba import njit
+
+from ...core.fastmath import f_cp, f_enthalpy
+from ..packing import block
+
+MASS, UA0, UA1, UA2, UA3, FLUID = range(6)
+N_FIXED = 6
+PUMP_FLOW, RETURN_T, B0, B1, B2, B3, TEMP, HEAT, STORED = range(9)
+
+
+@njit(cache=True, error_model="numpy")
+def oil_publish(c, Y, S, so, io):
+    S[io[TEMP], c] = Y[so, c]
+
+
+@njit(cache=True, error_model="numpy")
+def oil_loop(c, Y, F, S, so, io, P, cap, want_cap):
+    pk = block(P, FLUID)
+    t = Y[so, c]
+    q = P[UA0] * (S[io[B0], c] - t)
+    q = q + P[UA1] * (S[io[B1], c] - t)
+    q = q + P[UA2] * (S[io[B2], c] - t)
+    q = q + P[UA3] * (S[io[B3], c] - t)
+    cp = f_cp(pk, t)
+    d = (S[io[PUMP_FLOW], c] * (f_enthalpy(pk, S[io[RETURN_T], c]) - f_enthalpy(pk, t)) + q) / (P[MASS] * cp)
+    F[so, c] = d
+    S[io[HEAT], c] = q
+    S[io[STORED], c] = P[MASS] * cp * d
+    if want_cap:
+        cap[so, c] = P[MASS] * cp

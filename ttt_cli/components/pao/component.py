@@ -1,0 +1,26 @@
+"""The PAO loop's reservoir and avionics (the pump and exchangers are their own instances)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...core.system_base import StateSpec
+from ...framework.assembly import Built, Kind
+from ..packing import Packer
+from . import physics as ph
+
+KIND = Kind("pao_loop", 9, ("pump_flow", "supply_temp", "load"), ("temp",), ("stored_W",))
+
+
+class PaoLoop:
+    name = "pao_loop"
+
+    def build(self, inst, params, ctx) -> Built:
+        pk = Packer(ph.N_FIXED)
+        pk[ph.MASS] = params["pao.reservoir_mass"]
+        pk.block(ph.FLUID, ctx.fluid(params["pao.fluid"])._pack)
+        states = (StateSpec("pao.reservoir_temp", "K", 300.0, "PAO loop return (reservoir) temperature"),)
+        return Built(KIND, pk.array(), states, np.array([params["pao.initial_temp"]]),
+                     energy={"stored_pao": "stored_W"})
+
+
+PAO_LOOP = PaoLoop()

@@ -1,0 +1,67 @@
+"""A pump (the ``pump.<name>`` model slot): liquid in at a temperature, driven at a speed fraction
+(the engine spool through a gear ratio, or a constant electric speed), pressure ratio from the workbook.
+
+``count`` identical pumps (one per engine) share the signals of one: ``flow`` and ``shaft_power`` are
+per pump, the ``*_total`` signals all of them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...core.thermal import pump_outlet_temp_K
+from ...framework.assembly import Built, Kind
+from ..packing import Packer
+from . import physics as ph
+from .model import MapPump
+
+KIND = Kind("pump", 6, ("temp_in", "drive_speed"), (),
+            ("flow", "temp_out", "pressure_out", "shaft_power", "hydraulic_power", "flow_total", "shaft_power_total"))
+
+
+class Pump:
+    name = "pump"
+
+    def build(self, inst, params, ctx) -> Built:
+        prefix = inst.name                               # pump.fuel
+        model = ctx.model(params, prefix, ctx.pump_maps)
+        p = params.section(prefix)
+        fluid = ctx.fluid(params[inst.options["fluid"]])
+        count = int(params[inst.count]) if isinstance(inst.count, str) else int(inst.count)
+        gear = p.get("gear_ratio", 1.0) * p.get("speed", 1.0)
+        pr, p_in = p["pressure_ratio"], p["inlet_pressure"]
+        if type(model) is MapPump and not fluid.is_gas and len(model.map.z) == 1:
+            pk = Packer(ph.N_FIXED)
+            for slot, v in ((ph.COUNT, count), (ph.GEAR, gear), (ph.PR, pr), (ph.P_IN, p_in),
+                            (ph.ETA, model.efficiency)):
+                pk[slot] = v
+            pk.block(ph.FLUID, fluid._pack)
+            pk.map(ph.MAP, model.map)
+            return Built(KIND, pk.array(), energy={"gen_pumps": "shaft_power"})
+        return Built(Kind(KIND.name, 0, KIND.inputs, (), KIND.outputs), np.zeros(1),
+                     energy={"gen_pumps": "shaft_power"}, plugin=_PumpSlot(model, fluid, count, gear, pr, p_in))
+
+
+class _PumpSlot:
+    """A plugin pump's ``performance`` on the slot's rows: speed already geared, pressure ratio and
+    inlet pressure from the workbook, density at the inlet temperature; outlet temperature from all
+    the shaft power."""
+
+    def __init__(self, model, fluid, count, gear, pr, p_in):
+        self.model, self.fluid, self.count, self.gear, self.pr, self.p_in = model, fluid, count, gear, pr, p_in
+
+    def __call__(self, phase, k, t, Y, F, S, so, io, cap):
+        temp = S[io[0], :k]
+        speed = self.gear * S[io[1], :k]
+        st = self.model.performance(speed, self.pr, self.p_in, self.fluid.density_kg_m3(temp))
+        m = np.broadcast_to(np.asarray(st.mdot_kg_s, float), temp.shape)
+        shaft = np.broadcast_to(np.asarray(st.shaft_power_W, float), temp.shape)
+        S[io[2], :k] = m
+        S[io[3], :k] = pump_outlet_temp_K(self.fluid, temp, shaft, m)
+        S[io[4], :k] = self.p_in * self.pr
+        S[io[5], :k] = shaft
+        S[io[6], :k] = st.hydraulic_power_W
+        S[io[7], :k] = self.count * m
+        S[io[8], :k] = self.count * shaft
+
+
+PUMP = Pump()

@@ -1,0 +1,21 @@
+"""Ram air as a heat sink: a stream of outside air whose flow and inlet conditions follow the flight
+condition (a function of mission time only). Parameters ``<instance>.inlet_area`` and
+``<instance>.recovery`` (temperature recovery factor, 0-1)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ...framework.assembly import Built, Kind
+
+KIND = Kind("ram_air", 13, ("ambient_temp", "ambient_pressure", "mach", "airspeed"), (),
+            ("flow", "temp_out", "pressure_out"), time_only=True)
+
+
+class RamAir:
+    name = "ram_air"
+
+    def build(self, inst, params, ctx) -> Built:
+        return Built(KIND, np.array([params[f"{inst.name}.inlet_area"], params[f"{inst.name}.recovery"]]))
+
+
+RAM_AIR = RamAir()

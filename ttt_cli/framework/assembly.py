@@ -1,0 +1,306 @@
+"""Assemble an aircraft from its architecture data into one compiled right-hand side.
+
+An architecture (:mod:`ttt_cli.aircraft.architecture`) lists component instances, what each input is
+connected to (another instance's signal, a parameter, a number) and how many identical units an
+instance stands for. Each component (:mod:`ttt_cli.components`) declares its signals and states and
+packs its parameters into a float vector. The assembler
+
+1. gives every signal a row of the signal matrix ``S`` (rows × solver columns) and every state an
+   index of the state vector, so the positions are generated, named in one place (:class:`Plan`);
+2. orders the work causally: mission-time-only instances first (cached per distinct time), then every
+   instance's *published* signals (those that follow from its own states alone, e.g. exchanger
+   outlets), then the derivatives in dependency order — no algebraic loop can arise;
+3. adds the energy ledger: every component tags its energy flows (generated, leaving, stored) and the
+   assembler sums them per category, so a new component closes the ledger without touching it;
+4. returns the arrays the compiled interpreter (:mod:`ttt_cli.components.kernel`) walks.
+
+Plugin models occupy the slot of their kind: the interpreter hands their instance to Python once per
+evaluation (all solver columns at once) and stays compiled for everything else.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..core.errors import InputError, Problem
+from ..core.system_base import StateSpec
+
+TIME, PUBLISH, DERIV = 0, 1, 2
+"""Phases of one evaluation."""
+
+
+@dataclass(frozen=True)
+class Kind:
+    """A component kind's signal interface. ``code`` selects its compiled function in the kernel
+    (0: a Python plugin slot). The kernel sees the instance's signal rows in the order
+    ``inputs + published + outputs``."""
+
+    name: str
+    code: int
+    inputs: tuple[str, ...]
+    published: tuple[str, ...] = ()
+    outputs: tuple[str, ...] = ()
+    time_only: bool = False
+
+    @property
+    def signals(self) -> tuple[str, ...]:
+        return self.inputs + self.published + self.outputs
+
+
+@dataclass(frozen=True)
+class Instance:
+    """One component in the architecture.
+
+    ``inputs``: local input name -> ``"instance.signal"``, ``"param:dotted.name"`` or a number.
+    ``count``: identical units in parallel (an int or a parameter name), weighting its energy flows.
+    ``energy``: extra ledger terms of this instance, category -> local output (e.g. an exchanger whose
+    stream b leaves the aircraft: ``{"out_fan_air": "heat_to_b"}``).
+    ``options``: component-specific settings (e.g. the parameter that holds its initial temperature).
+    """
+
+    name: str
+    component: str
+    inputs: Mapping[str, Any] = field(default_factory=dict)
+    count: int | str = 1
+    energy: Mapping[str, str] = field(default_factory=dict)
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Sum:
+    """A derived signal ``name`` = Σ weight × signal; a weight may be ``"count:<instance>"``."""
+
+    name: str
+    terms: tuple[tuple[str, Any], ...]
+
+
+@dataclass(frozen=True)
+class Architecture:
+    instances: tuple[Instance, ...]
+    sums: tuple[Sum, ...] = ()
+    channels: Mapping[str, str] = field(default_factory=dict)   # channel base name -> signal
+
+
+@dataclass
+class Built:
+    """What a component contributes for one instance."""
+
+    kind: Kind
+    params: np.ndarray
+    states: tuple[StateSpec, ...] = ()
+    y0: np.ndarray | None = None
+    energy: Mapping[str, str] = field(default_factory=dict)   # category -> local output, weighted by count
+    plugin: Any = None        # Python adaptor for a plugin slot (kind.code == 0)
+    capacity: Callable | None = None
+
+
+@dataclass
+class Plan:
+    """The assembled aircraft: offsets of states and signals, and the kernel's arrays."""
+
+    names: list[str]                         # instance names in architecture order (+ generated sums)
+    built: list[Built]
+    rows: dict[str, int]                     # signal -> row of S
+    state_offset: dict[str, int]
+    state_specs: tuple[StateSpec, ...]
+    y0: np.ndarray
+    counts: dict[str, int]
+    channels: dict[str, str]
+    codes: np.ndarray
+    st_off: np.ndarray
+    io_off: np.ndarray
+    io: np.ndarray
+    p_off: np.ndarray
+    P: np.ndarray
+    order_time: np.ndarray
+    order_pub: np.ndarray
+    order_der: np.ndarray
+    time_rows: np.ndarray
+    const_rows: np.ndarray
+    const_vals: np.ndarray
+    slots: list[tuple[int, Any]]             # (instance index, adaptor) of the plugin slots
+    n_signals: int
+    ledger: dict[str, list[tuple[str, float]]]
+
+    @property
+    def n_states(self) -> int:
+        return len(self.state_specs)
+
+    def row(self, signal: str) -> int:
+        return self.rows[signal]
+
+    def states_of(self, name: str) -> slice:
+        i = self.names.index(name)
+        return slice(self.state_offset[name], self.state_offset[name] + len(self.built[i].states))
+
+
+LEDGER_GENERATED = "gen_"
+LEDGER_LEAVING = "out_"
+LEDGER_STORED = "stored"
+
+
+def _count(params, inst: Instance) -> int:
+    return int(params[inst.count]) if isinstance(inst.count, str) else int(inst.count)
+
+
+def assemble(arch: Architecture, params, components: Mapping[str, Any], context: Any) -> Plan:
+    """Build every instance, lay out states and signals, resolve connections, order the work."""
+    problems: list[Problem] = []
+    names, built, counts = [], [], {}
+    for inst in arch.instances:
+        comp = components.get(inst.component)
+        if comp is None:
+            problems.append(Problem(f"architecture: instance {inst.name!r} names an unknown component "
+                                    f"{inst.component!r}; components: {', '.join(sorted(components))}"))
+            continue
+        counts[inst.name] = _count(params, inst)
+        b = comp.build(inst, params, context)
+        b.energy = {**b.energy, **inst.energy}
+        names.append(inst.name)
+        built.append(b)
+    if problems:
+        raise InputError(problems, "invalid architecture")
+    insts = {i.name: i for i in arch.instances}
+
+    # signals: every output of every instance, then derived sums and the ledger, then constants
+    rows: dict[str, int] = {}
+    for name, b in zip(names, built):
+        for s in b.kind.published + b.kind.outputs:
+            rows[f"{name}.{s}"] = len(rows)
+    sums = list(arch.sums)
+    ledger: dict[str, list[tuple[str, float]]] = {}
+    for name, b in zip(names, built):
+        for cat, out in b.energy.items():
+            ledger.setdefault(cat, []).append((f"{name}.{out}", float(counts[name])))
+    cats = sorted(ledger)
+    for cat in cats:
+        sums.append(Sum(f"energy.{cat}", tuple(ledger[cat])))
+    gen = [c for c in cats if c.startswith(LEDGER_GENERATED)]
+    out = [c for c in cats if c.startswith(LEDGER_LEAVING)]
+    sto = [c for c in cats if c.startswith(LEDGER_STORED)]
+    sums += [Sum("energy.generated", tuple((f"energy.{c}", 1.0) for c in gen)),
+             Sum("energy.leaving", tuple((f"energy.{c}", 1.0) for c in out)),
+             Sum("energy.stored_rate", tuple((f"energy.{c}", 1.0) for c in sto)),
+             Sum("energy.residual", tuple([(f"energy.{c}", 1.0) for c in gen] + [(f"energy.{c}", -1.0) for c in out]
+                                          + [(f"energy.{c}", -1.0) for c in sto]))]
+    from ..components.math.spec import sum_kind
+    for s in sums:
+        rows[s.name] = len(rows)
+    consts: dict[tuple, int] = {}
+    const_vals: list[float] = []
+
+    def resolve(ref, where: str) -> int:
+        if isinstance(ref, (int, float)) and not isinstance(ref, bool):
+            key = ("num", float(ref))
+            value = float(ref)
+        elif isinstance(ref, str) and ref.startswith("param:"):
+            key = ("param", ref[6:])
+            value = float(params[ref[6:]])
+        elif isinstance(ref, str) and ref in rows:
+            return rows[ref]
+        else:
+            problems.append(Problem(f"architecture: {where} is connected to {ref!r}, which no instance "
+                                    f"publishes"))
+            return -1
+        if key not in consts:
+            consts[key] = len(rows) + len(consts)
+            const_vals.append(value)
+        return consts[key]
+
+    io_lists = []
+    deps: list[set[int]] = []
+    producer: dict[int, int] = {}
+    for i, (name, b) in enumerate(zip(names, built)):
+        for s in b.kind.outputs:
+            producer[rows[f"{name}.{s}"]] = i
+    sum_index = {}
+    for s in sums:
+        sum_index[s.name] = len(names)
+        names.append(s.name)
+        w = []
+        for sig, weight in s.terms:
+            if isinstance(weight, str) and weight.startswith("count:"):
+                weight = counts[weight[6:]]
+            w.append(float(weight))
+        built.append(Built(sum_kind(len(s.terms)), np.array(w, dtype=np.float64)))
+        counts[s.name] = 1
+        producer[rows[s.name]] = sum_index[s.name]
+    for i, (name, b) in enumerate(zip(names, built)):
+        if i in sum_index.values():
+            terms = next(s for s in sums if s.name == name).terms
+            ins = [resolve(sig, f"{name} term {sig}") for sig, _ in terms]
+            io_lists.append(ins + [rows[name]])
+        else:
+            conn = insts[name].inputs
+            missing = [x for x in b.kind.inputs if x not in conn]
+            extra = [x for x in conn if x not in b.kind.inputs]
+            if missing:
+                problems.append(Problem(f"architecture: {name} input(s) {', '.join(missing)} not connected"))
+            if extra:
+                problems.append(Problem(f"architecture: {name} has no input(s) {', '.join(extra)}; inputs: "
+                                        f"{', '.join(b.kind.inputs)}"))
+            ins = [resolve(conn[x], f"{name}.{x}") if x in conn else -1 for x in b.kind.inputs]
+            io_lists.append(ins + [rows[f"{name}.{s}"] for s in b.kind.published + b.kind.outputs])
+        n_in = len(io_lists[-1]) - (1 if i in sum_index.values() else len(b.kind.published) + len(b.kind.outputs))
+        deps.append({producer[r] for r in io_lists[-1][:n_in] if r in producer and producer[r] != i})
+    if problems:
+        raise InputError(problems, "invalid architecture")
+
+    # causal order: time-only first, then derivatives in dependency order (Kahn, architecture order on ties)
+    time_idx = [i for i, b in enumerate(built) if b.kind.time_only]
+    rest = [i for i, b in enumerate(built) if not b.kind.time_only]
+    done = set(time_idx)
+    order = []
+    pending = list(rest)
+    while pending:
+        ready = [i for i in pending if deps[i] <= done]
+        if not ready:
+            cyc = ", ".join(names[i] for i in pending)
+            raise InputError([Problem(f"architecture: algebraic loop among {cyc}: connect through a state "
+                                      f"(a published signal) instead")], "invalid architecture")
+        i = ready[0]
+        order.append(i)
+        done.add(i)
+        pending.remove(i)
+
+    # states
+    st_off, specs, y0, state_offset = [], [], [], {}
+    for name, b in zip(names, built):
+        state_offset[name] = len(specs)
+        st_off.append(len(specs))
+        specs.extend(b.states)
+        if b.states:
+            y0.append(np.asarray(b.y0, float))
+    io_off = np.cumsum([0] + [len(x) for x in io_lists]).astype(np.int64)
+    p_off = np.cumsum([0] + [b.params.size for b in built]).astype(np.int64)
+    time_rows = sorted(rows[f"{names[i]}.{s}"] for i in time_idx for s in built[i].kind.outputs)
+    slots = [(i, b.plugin) for i, b in enumerate(built) if b.kind.code == 0]
+    return Plan(
+        names=names, built=built, rows=dict(rows), state_offset=state_offset, state_specs=tuple(specs),
+        y0=np.concatenate(y0) if y0 else np.empty(0), counts=counts, channels=dict(arch.channels),
+        codes=np.array([b.kind.code for b in built], dtype=np.int64), st_off=np.array(st_off, dtype=np.int64),
+        io_off=io_off, io=np.array([r for x in io_lists for r in x], dtype=np.int64), p_off=p_off,
+        P=np.concatenate([b.params for b in built]).astype(np.float64),
+        order_time=np.array(time_idx, dtype=np.int64),
+        order_pub=np.array([i for i, b in enumerate(built) if b.kind.published], dtype=np.int64),
+        order_der=np.array(order, dtype=np.int64), time_rows=np.array(time_rows, dtype=np.int64),
+        const_rows=np.array(sorted(consts.values()), dtype=np.int64),
+        const_vals=np.array([const_vals[r - len(rows)] for r in sorted(consts.values())], dtype=np.float64),
+        slots=slots, n_signals=len(rows) + len(consts), ledger=ledger)
+
+
+def signal_names(plan: Plan) -> list[str]:
+    names = [""] * plan.n_signals
+    for s, r in plan.rows.items():
+        names[r] = s
+    return names
+
+
+def check_channels(plan: Plan, channel_bases: Sequence[str]) -> None:
+    missing = [c for c in channel_bases if plan.channels.get(c) not in plan.rows]
+    if missing:
+        raise InputError([Problem(f"architecture: channel {c!r} is bound to "
+                                  f"{plan.channels.get(c)!r}, which is no signal") for c in missing],
+                         "invalid architecture")
