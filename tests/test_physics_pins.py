@@ -567,12 +567,48 @@ def climbing_aircraft():
     return params, build_model(params)
 
 
-def _parts(m):
-    """The assembled model's component objects the hand calculation uses (engine design and gains,
-    pumps, exchangers, IPP): the one place to adapt if the assembly is reorganised."""
-    eng = m.propulsion.model
+def _parts(params, m):
+    """What the hand calculation needs besides the parameters: the engine model, the maps and the
+    fluids the parameters name (``m.context``: the one place to adapt if model building moves).
+    Everything else — gains, pump settings, IPP vector, exchanger geometry — is taken from the
+    parameters here, so their packing is checked too."""
+    from types import SimpleNamespace as NS
+
+    from ttt_cli.core.constants import CP_AIR_J_KG_K
+    ctx = m.context
+    eng = ctx.model(params, "engine")
+
+    def pump(name, fluid):
+        sec = params.section(f"pump.{name}")
+        model = ctx.model(params, f"pump.{name}", ctx.pump_maps)
+        return NS(map=model.map, fluid=ctx.fluid(params[fluid]), pr=sec["pressure_ratio"], p_in=sec["inlet_pressure"],
+                  eta=model.efficiency, gear=sec.get("gear_ratio", 1.0) * sec.get("speed", 1.0))
+
+    def exchanger(name):
+        g = params.section(f"hx.{name}")
+        n = int(g["n_nodes"])
+        d = g["tube_diameter"]
+        return NS(n=n, fluid_a=ctx.fluid(g["fluid_a"]), fluid_b=ctx.fluid(g["fluid_b"]),
+                  re_per=4.0 / (math.pi * d * g["tube_count"]), area_over_d=g["area"] / n / d,
+                  wall=g["wall_mass"] * g["wall_cp"] / n, vol_a=g["volume_a"] / n, vol_b=g["volume_b"] / n)
+
+    g, cab, c = params.section("ipp"), params.section("cabin"), params
+    wd = g["design_speed"]
+    pm = np.array([c["control.lca.setpoint"], c["control.ipp_temp.kp"], c["control.ipp_temp.ki"],
+                   g["min_speed"] * wd, g["max_speed"] * wd, c["control.ipp_speed.kp"], c["control.ipp_speed.ki"],
+                   c["control.ipp_speed.max_flow"], c["control.ipp_flow.kp"], c["control.ipp_flow.ki"],
+                   g["valve_area"], g["exhaust_area"], g["pt_inlet_volume"], g["pt_exhaust_volume"],
+                   g["loop_high_volume"], g["loop_low_volume"], g["fan_hx_flow_fraction"], cab["ua"], cab["capacity"],
+                   g["loss_at_design"], wd, g["inertia"], CP_AIR_J_KG_K])
+    tm = ctx.turbo_maps
     return dict(design=eng.design, gains=eng.gains, sls_thrust=eng.sls_thrust_N, fuel_ref=eng.design_fuel_flow_kg_s,
-                fuel=m.fuel, oil=m.oil, pao=m.pao, ipp=m.ipp, hx={b.key: (b.name, b.model) for b in m.hx_blocks})
+                pump={k: pump(k, f"{k}.fluid") for k in ("fuel", "oil", "pao")},
+                ftms=(c["control.lca.setpoint"] + c["control.ftms_bypass.offset"], c["control.ftms_bypass.kp"],
+                      c["control.ftms_bypass.ki"]),
+                oil_ua=tuple(c[f"oil.ua_{b}_bearing"] for b in ("fan", "compressor", "hpt", "lpt")),
+                ipp=NS(pm=pm, air=ctx.fluid("air"), fan_fraction=g["fan_hx_flow_fraction"],
+                       maps=(tm["power_turbine"], tm["loop_compressor"], tm["loop_turbine"])),
+                hx={k: exchanger(k) for k in ("pao_fuel", "oil_fuel", "pao_air", "loop_fan")})
 
 
 def _loads_at(params, t):
@@ -618,7 +654,7 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
     from ttt_cli.core.atmosphere import atmosphere
     from ttt_cli.core.engine import idle_spool_speed, max_spool_speed
     params, m = climbing_aircraft
-    parts = _parts(m)
+    parts = _parts(params, m)
     n, fuel_mass = 0.9, 3000.0
     y, ix = _state_for(m, n, fuel_mass)
     count = int(params["engine.count"])
@@ -671,17 +707,18 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
     loads = _loads_at(params, t)
     assert min(loads.values()) > 0.0
     # --- fuel system: map pump per engine, bypass valve PI, mixing by enthalpy, tank balance
-    fuel, oil, pao = parts["fuel"], parts["oil"], parts["pao"]
+    fuel, oil, pao = parts["pump"]["fuel"], parts["pump"]["oil"], parts["pump"]["pao"]
     pk_f, pk_o, pk_p = fuel.fluid._pack, oil.fluid._pack, pao.fluid._pack
+    setpoint, kp_v, ki_v = parts["ftms"]
 
     def pump(spec, temp, speed):
         mp = spec.map
         return fm._map_pump_col(mp._gx, mp._gy, mp._zflat, spec.fluid._pack, temp, speed, spec.pr, spec.p_in, spec.eta)
 
     lca = y[ix["hx.pao_air.T_a_3"]]                      # PAO leaves the PAO/air exchanger at node N
-    m_f, _, _, t_pump = pump(fuel.pump, y[ix["fuel.tank_temp"]], fuel.pump.gear_ratio * n)
+    m_f, _, _, t_pump = pump(fuel, y[ix["fuel.tank_temp"]], fuel.gear * n)
     m_total = count * m_f
-    valve, d_valve = fm.pi_scalar(fuel.setpoint_K - lca, 0.5, fuel.kp, fuel.ki, 0.0, 1.0)
+    valve, d_valve = fm.pi_scalar(setpoint - lca, 0.5, kp_v, ki_v, 0.0, 1.0)
     assert 0.0 < valve < 1.0
     close("control.ftms_bypass.integrator", d_valve)
     m_hx = (1.0 - valve) * m_total                       # valve open = fuel bypasses the PAO/fuel exchanger
@@ -695,40 +732,39 @@ def test_assembled_aircraft_right_hand_side_by_hand(climbing_aircraft, t):
           / (fuel_mass * fm.f_cp(pk_f, t_tank)))
     # --- oil: sump heated by the four bearings (UA to the station temperatures), cooled by the oil/fuel HX
     t_oil = y[ix["oil.sump_temp"]]
-    m_o, _, _, t_pump_o = pump(oil.pump, t_oil, oil.pump.gear_ratio * n)
+    m_o, _, _, t_pump_o = pump(oil, t_oil, oil.gear * n)
     bearings = (st.fan_bearing_K, st.compressor_bearing_K, st.hpt_bearing_K, st.lpt_bearing_K)
     assert st.fan_bearing_K == st.Tt13_K and st.compressor_bearing_K == st.Tt3_K
-    q_b = sum(ua * (tb - t_oil) for ua, tb in zip(oil.ua, bearings))
+    q_b = sum(ua * (tb - t_oil) for ua, tb in zip(parts["oil_ua"], bearings))
     close("oil.sump_temp", (m_o * (fm.f_enthalpy(pk_o, y[ix["hx.oil_fuel.T_a_3"]]) - fm.f_enthalpy(pk_o, t_oil)) + q_b)
-          / (oil.mass_kg * fm.f_cp(pk_o, t_oil)))
+          / (params["oil.sump_mass"] * fm.f_cp(pk_o, t_oil)))
     # --- PAO: the LCA load heats the loop between the PAO/air exchanger and the reservoir
     t_pao = y[ix["pao.reservoir_temp"]]
-    m_p, _, _, t_pump_p = pump(pao.pump, t_pao, pao.pump.speed)
+    m_p, _, _, t_pump_p = pump(pao, t_pao, pao.gear)
     close("pao.reservoir_temp", m_p * (fm.f_enthalpy(pk_p, lca) + loads["pao"] / m_p - fm.f_enthalpy(pk_p, t_pao))
-          / (pao.mass_kg * fm.f_cp(pk_p, t_pao)))
+          / (params["pao.reservoir_mass"] * fm.f_cp(pk_p, t_pao)))
     # --- IPP column fed by the engine's bleed and bypass air, then the four exchangers as wired
     ipp = parts["ipp"]
     sl = slice(ix["ipp.speed"], ix["control.ipp_flow.integrator"] + 1)
     x_ipp = np.ascontiguousarray(y[sl].reshape(-1, 1))
     dx_ipp = np.empty_like(x_ipp)
     o = np.empty(fm.N_IPP_OUT)
-    maps = [a for mp in (ipp.pt_map, ipp.clc_map, ipp.clt_map) for a in (mp._gx, mp._gy, mp._zflat)]
+    maps = [a for mp in ipp.maps for a in (mp._gx, mp._gy, mp._zflat)]
     fm._ipp_col(x_ipp, dx_ipp, 0, 0, p0, st.Tt3_K, st.Pt3_Pa, lca, y[ix["hx.loop_fan.T_a_3"]],
-                st.bypass_airflow_kg_s, loads["air"], y[ix["hx.pao_air.T_b_1"]], ipp._kernel_params, ipp.air._pack,
+                st.bypass_airflow_kg_s, loads["air"], y[ix["hx.pao_air.T_b_1"]], ipp.pm, ipp.air._pack,
                 *maps, o)
     np.testing.assert_allclose(dy[sl], dx_ipp[:, 0], rtol=1e-9)
     m_loop = o[8]
-    inlets = {"pao_fuel": ((m_p, t_pump_p, pao.pump.p_in * pao.pump.pr), (m_hx, t_pump, fuel.pump.p_in * fuel.pump.pr)),
-              "oil_fuel": ((m_o, t_pump_o, oil.pump.p_in * oil.pump.pr), (m_f, t_mix, fuel.pump.p_in * fuel.pump.pr)),
-              "pao_air": ((m_p, y[ix["hx.pao_fuel.T_a_3"]], pao.pump.p_in * pao.pump.pr), (m_loop, o[14], o[19])),
+    inlets = {"pao_fuel": ((m_p, t_pump_p, pao.p_in * pao.pr), (m_hx, t_pump, fuel.p_in * fuel.pr)),
+              "oil_fuel": ((m_o, t_pump_o, oil.p_in * oil.pr), (m_f, t_mix, fuel.p_in * fuel.pr)),
+              "pao_air": ((m_p, y[ix["hx.pao_fuel.T_a_3"]], pao.p_in * pao.pr), (m_loop, o[14], o[19])),
               "loop_fan": ((m_loop, o[12], o[18]), (ipp.fan_fraction * st.bypass_airflow_kg_s, st.Tt13_K, st.Pt13_Pa))}
     for key, ((ma, ta, pa), (mb, tb, pb)) in inlets.items():
-        name, hx = parts["hx"][key]
-        nn = hx.n_nodes
-        sl = slice(ix[f"{name}.T_a_1"], ix[f"{name}.T_w_{nn}"] + 1)
+        hx = parts["hx"][key]
+        nn = hx.n
+        sl = slice(ix[f"hx.{key}.T_a_1"], ix[f"hx.{key}.T_w_{nn}"] + 1)
         xb = np.ascontiguousarray(y[sl].reshape(-1, 1))
         dxb = np.empty_like(xb)
         fm._hx_col(xb, dxb, 0, 0, ma, ta, mb, tb, pa, pb, hx.fluid_a._pack, hx.fluid_b._pack, nn,
-                   hx._re_per_mdot_mu, hx._area_over_d, hx._wall_capacity_J_K, hx._volume_a_node_m3,
-                   hx._volume_b_node_m3, *[np.empty(nn) for _ in range(6)])
+                   hx.re_per, hx.area_over_d, hx.wall, hx.vol_a, hx.vol_b, *[np.empty(nn) for _ in range(6)])
         np.testing.assert_allclose(dy[sl], dxb[:, 0], rtol=1e-9, err_msg=key)
