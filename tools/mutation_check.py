@@ -46,9 +46,11 @@ import argparse
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
@@ -82,6 +84,9 @@ class Outcome:
 def load_list(path: Path) -> tuple[dict, list[Mutation]]:
     with open(path, "rb") as fh:
         data = tomllib.load(fh)
+    stray = sorted(set(data) - {"defaults", "mutation"})
+    if stray:
+        raise SystemExit(f"{path}: unexpected top-level key(s) {', '.join(stray)} (outside [defaults]?)")
     defaults = data.get("defaults", {})
     muts, seen = [], set()
     for i, entry in enumerate(data.get("mutation", [])):
@@ -151,6 +156,20 @@ def pytest_command(tests: list[str], deselect: list[str], extra: list[str]) -> l
     return cmd + extra + tests
 
 
+_RUNNING: set[subprocess.Popen] = set()     # pytest runs in flight, ended if the harness is stopped
+_STOPPED = threading.Event()
+
+
+def _stop(signum, _frame):
+    _STOPPED.set()
+    for proc in list(_RUNNING):
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # each run is its own session, started here
+        except ProcessLookupError:
+            pass
+    raise SystemExit(128 + signum)
+
+
 def run_pytest(tree: Path, cache: Path, cmd: list[str], timeout: float) -> tuple[int | None, str, float]:
     """(return code or None on timeout, combined output, seconds) of ``cmd`` run inside ``tree``."""
     env = dict(os.environ)
@@ -159,15 +178,20 @@ def run_pytest(tree: Path, cache: Path, cmd: list[str], timeout: float) -> tuple
     env["PYTHONDONTWRITEBYTECODE"] = "1"
     env["MPLBACKEND"] = "Agg"
     t0 = time.monotonic()
+    if _STOPPED.is_set():
+        return None, "stopped", 0.0
     proc = subprocess.Popen(cmd, cwd=tree, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
+    _RUNNING.add(proc)
     try:
         out, _ = proc.communicate(timeout=timeout)
         return proc.returncode, out, time.monotonic() - t0
     except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, 9)          # the session this harness started for the run, nothing else
+        os.killpg(proc.pid, signal.SIGKILL)  # the session this harness started for the run, nothing else
         out, _ = proc.communicate()
         return None, out, time.monotonic() - t0
+    finally:
+        _RUNNING.discard(proc)
 
 
 def first_failure(out: str) -> str:
@@ -279,6 +303,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dry-run", action="store_true",
                     help="only check that every mutation applies to HEAD (snippet found once, valid Python)")
     args = ap.parse_args(argv)
+    signal.signal(signal.SIGTERM, _stop)         # stopped: end the runs in flight, remove the temp trees
 
     defaults, muts = load_list(args.mutations)
     if args.list:
