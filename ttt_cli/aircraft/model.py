@@ -152,8 +152,8 @@ class AircraftModel:
         p = self.plan
         S = np.zeros((p.n_signals, K))
         cap = np.zeros((p.n_states, K)) if want_cap else np.zeros((1, 1))
-        tv = np.ascontiguousarray(np.broadcast_to(np.asarray(t, float), (K,)) if np.ndim(t) else [float(t)],
-                                  dtype=np.float64)
+        tv = np.array(np.broadcast_to(np.asarray(t, float), (K,)) if np.ndim(t) else [float(t)],
+                      dtype=np.float64)     # a writable copy: a read-only array would be another kernel type
         order = p.order_der if only is None else np.array([i for i in p.order_der if p.names[i] in only],
                                                            dtype=np.int64)
         share(tv, Y, F, S, cap)

@@ -27,6 +27,9 @@ from .vehicle import physics as vehicle
 
 PLUGIN, ENVIRONMENT, HEAT_LOADS, VEHICLE, ENGINE_LIMITS, ENGINE, PUMP, FUEL, OIL, PAO, IPP, SUM, HX, RAM = range(14)
 TIME, PUBLISH, DERIV = 0, 1, 2
+_PHASES = np.array([TIME, PUBLISH, DERIV], dtype=np.int64)
+# (phase numbers reach _phase through this array: a literal constant argument would make numba compile
+# _phase and _one, with every component, once per phase value)
 
 SLOTS: dict = {}
 """Python side of plugin slots by model id: ``SLOTS[id](instance, phase, k, t, Y, F, S, cap)``."""
@@ -133,7 +136,7 @@ def evaluate(tv, Y, F, S, codes, st_off, io_off, io, p_off, P, order_time, order
             for r in range(nt):
                 S[time_rows[r], 0] = tcache[2 + r]
         else:
-            _phase(TIME, order_time, 1, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+            _phase(_PHASES[TIME], order_time, tv.shape[0], tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
                    model_id)
             for r in range(nt):
                 tcache[2 + r] = S[time_rows[r], 0]
@@ -144,11 +147,11 @@ def evaluate(tv, Y, F, S, codes, st_off, io_off, io, p_off, P, order_time, order
             for c in range(1, K):
                 S[time_rows[r], c] = v
     else:
-        _phase(TIME, order_time, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+        _phase(_PHASES[TIME], order_time, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
                model_id)
-    _phase(PUBLISH, order_pub, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+    _phase(_PHASES[PUBLISH], order_pub, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
            model_id)
-    _phase(DERIV, order_der, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
+    _phase(_PHASES[DERIV], order_der, K, tv, Y, F, S, codes, st_off, io_off, io, p_off, P, wk, eng, cap, want_cap,
            model_id)
     for i in range(freeze.shape[0]):
         if freeze[i] != 0:
@@ -164,7 +167,7 @@ def _aircraft_rhs(ctx, t, Y, F):
     tf = ctx[21]
     tb[0] = t if tf[0] != tf[0] else tf[0]
     evaluate(tb, Y, F, ctx[0], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], ctx[7], ctx[8], ctx[9], ctx[10],
-             ctx[11], ctx[12], ctx[13], ctx[14], ctx[15], ctx[16], ctx[17], False, ctx[18])
+             ctx[11], ctx[12], ctx[13], ctx[14], ctx[15], ctx[16], ctx[17], ctx[19] != 0, ctx[18])
 
 
 def _is_aircraft(ctx) -> bool:

@@ -119,6 +119,8 @@ class GuardedModel:
         return f"<guarded {self._args[1]!r} model {self._args[2]!r} ({self._args[3]}): {self._model!r}>"
 
     def _wrap(self, method, fn, checks):
+        paths = [path for _, path, _ in checks]
+
         def guarded(*args, **kwargs):
             try:
                 out = fn(*args, **kwargs)
@@ -126,11 +128,22 @@ class GuardedModel:
                 raise        # ttt's own (a sweep's wall-time limit, a nested guard): not the model's fault
             except Exception as exc:
                 raise self._error(method, error=_one_line(exc)) from exc
-            for label, path, vector in checks:
+            # fast path: one sum per float array (NaN or inf anywhere makes it non-finite); only then,
+            # or for other types, the check that names the output (a finite overflow is let through)
+            total = 0.0
+            for path in paths:
                 v = _pick(out, path) if path else out
-                if not _finite(v):
-                    self._non_finite(method, label, vector, v, args, kwargs)
+                if type(v) is np.ndarray and v.dtype.kind == "f":
+                    total += v.sum()
+                elif not _finite(v):
+                    total = math.nan
                     break
+            if not math.isfinite(total):
+                for label, path, vector in checks:
+                    v = _pick(out, path) if path else out
+                    if not _finite(v):
+                        self._non_finite(method, label, vector, v, args, kwargs)
+                        break
             return out
 
         guarded.__name__ = guarded.__qualname__ = method
