@@ -184,7 +184,7 @@ def f_enthalpy(pk, temp):
             + pk[_CP_HI] * _max_c(temp - pk[_T_MAX], 0.0))
 
 
-@_inline
+@_glue
 def _density_clamped(pk, t, p):
     if pk[_IS_GAS] != 0.0:
         return p / (pk[_R] * t)
@@ -206,11 +206,11 @@ def _viscosity_clamped(pk, t):
 @_glue
 def f_property(pk, which, temp, p):
     """One property (code RHO, CP, MU, K, H or PR) at ``temp`` [K] and, for a gas's density, ``p`` [Pa]."""
-    if which == RHO:
-        return f_density(pk, temp, p)
     if which == H:
         return f_enthalpy(pk, temp)
     t = _clamp(pk, temp)
+    if which == RHO:
+        return _density_clamped(pk, t, p)
     if which == CP:
         return _poly(pk, _O_CP, t)
     if which == MU:
@@ -224,9 +224,21 @@ def f_property(pk, which, temp, p):
 def fluid_property(pk, which, temp, p):
     """Property ``which`` (int code) at every temperature of the 1-D ``temp`` [K], at one pressure
     ``p`` [Pa] (used by a gas's density only)."""
-    out = np.empty(temp.shape[0])
-    for i in range(temp.shape[0]):
-        out[i] = f_property(pk, which, temp[i], p)
+    n = temp.shape[0]
+    out = np.empty(n)
+    # one loop per common property: a property switch inside the loop runs several times slower
+    if which == H:
+        for i in range(n):
+            out[i] = f_enthalpy(pk, temp[i])
+    elif which == CP:
+        for i in range(n):
+            out[i] = f_cp(pk, temp[i])
+    elif which == RHO:
+        for i in range(n):
+            out[i] = f_density(pk, temp[i], p)
+    else:
+        for i in range(n):
+            out[i] = f_property(pk, which, temp[i], p)
     return out
 
 
