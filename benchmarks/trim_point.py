@@ -12,23 +12,21 @@ import numpy as np
 import ttt_cli
 from ttt_cli.solver import SolverSettings, integrate
 from ttt_cli.api import build_model
-from ttt_cli.core.system import AircraftModel
+from ttt_cli.aircraft.model import AircraftModel, CompiledRHS
 
 
-def trim(model: AircraftModel, t_min: float, hold_s: float = 1800.0):
-    scales = np.array([s.scale for s in model.state_specs])
+def trim(model: AircraftModel, t_min: float, hold_s: float = 1800.0) -> dict:
+    """Every channel (SI) after holding the flight condition of ``t_min`` for ``hold_s`` with the fuel
+    mass and bulk temperature frozen (the settle phase's right-hand side, at another time)."""
     y0 = model.initial_state()
     sl = model.slices["fuel"]
-    frozen = np.zeros(model.n_states, bool)
-    frozen[sl.start:sl.start + 2] = True
-
-    def fun(t, y):
-        dy = model.rhs(t_min * 60.0 + 0.0 * t, y)
-        dy[frozen] = 0.0
-        return dy
-
-    _, Y, _ = integrate(fun, y0, hold_s, scales, SolverSettings(max_step_s=60.0, output_step_s=hold_s))
-    return model.evaluate(t_min * 60.0, Y[:, -1])[1]
+    frozen = np.zeros(model.n_states, dtype=np.int64)
+    frozen[sl.start:sl.start + 2] = 1
+    fun = CompiledRHS(model, t_fixed=t_min * 60.0, freeze=frozen)
+    _, Y, _ = integrate(fun, y0, hold_s, model.state_scales(),
+                        SolverSettings(max_step_s=60.0, output_step_s=hold_s))
+    S = model.evaluate(t_min * 60.0, Y[:, -1:])[1]
+    return {c.base: model.signal(S, c.base) for c in model.channels}
 
 
 KEYS = [("altitude", 1 / 0.3048, "ft"), ("mach", 1, ""), ("engine_spool_speed", 1, "%"),

@@ -25,10 +25,19 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..core.errors import InputError, Problem
-from ..core.system_base import StateSpec
 
 TIME, PUBLISH, DERIV = 0, 1, 2
 """Phases of one evaluation."""
+
+
+@dataclass(frozen=True)
+class StateSpec:
+    """One state of the aircraft's state vector."""
+
+    name: str
+    unit: str
+    scale: float          # typical magnitude: absolute tolerance and Jacobian probes scale with it
+    description: str
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...core.engine import EngineLimits
-from ...core.system_base import StateSpec
-from ...framework.assembly import Built, Kind
+from ...framework.assembly import Built, Kind, StateSpec
 from . import physics as ph
 from .model import Turbofan
 

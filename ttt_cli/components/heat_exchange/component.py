@@ -10,8 +10,7 @@ import numpy as np
 
 from ...core.fluids import Fluid
 from ...core.heat_exchanger import CounterflowHeatExchanger
-from ...core.system_base import StateSpec
-from ...framework.assembly import Built, Kind
+from ...framework.assembly import Built, Kind, StateSpec
 from ..packing import Packer
 from . import physics as ph
 

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...core.constants import CP_AIR_J_KG_K
-from ...core.system_base import StateSpec
-from ...framework.assembly import Built, Kind
+from ...framework.assembly import Built, Kind, StateSpec
 from ..packing import Packer
 from . import physics as ph
 
