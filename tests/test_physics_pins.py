@@ -94,15 +94,13 @@ def test_pchip_kernel_holds_the_rate_at_zero_after_a_climb():
 
 # ------------------------------------------------------------------------------------ vehicle forces
 def test_vehicle_forces_of_a_climbing_acceleration_by_hand():
-    from ttt_cli.core.mission import FlightCondition
-    from ttt_cli.core.vehicle import vehicle_forces
+    from ttt_cli.components.vehicle.physics import vehicle_forces
     mass, s, cd0, k, mdd, slope = 60000.0, 180.0, 0.018, 0.057, 0.82, 0.5
     rho, v, mach, climb, acc = 0.5, 270.0, 0.9, 40.0, 0.3
-    cond = FlightCondition(8000.0, mach, v, climb, acc, 236.0, 35000.0, rho)
-    lift, drag, demand = vehicle_forces(mass, cond, s, cd0, k, mdd, slope)
     w = mass * 9.80665
     q = 0.5 * rho * v * v
     sin_g = climb / v
+    lift, drag, demand = vehicle_forces(mass, mach, q, sin_g, math.sqrt(1 - sin_g ** 2), acc, s, cd0, k, mdd, slope)
     cl = w * math.sqrt(1 - sin_g ** 2) / (q * s)
     d = q * s * (cd0 + k * cl * cl + slope * (mach - mdd) ** 2)
     assert lift == pytest.approx(w * math.sqrt(1 - sin_g ** 2), rel=1e-12)

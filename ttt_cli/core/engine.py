@@ -41,7 +41,6 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .control import pi_controller
 from .constants import (
     CP_AIR_J_KG_K,
     GAMMA_AIR,
@@ -415,13 +414,12 @@ def spool_speed_rate(speed, fuel_flow_kg_s, T0_K, p0_Pa, M0,
     speed is cancelled, so N stays in [speed_min, speed_max] (defaults: idle, max_spool_speed).
     """
     wf_ss, slope = steady_fuel_flow_and_slope(speed, T0_K, p0_Pa, M0, design, bleed_kg_s)
-    rate = (fuel_flow_kg_s - wf_ss) / (np.maximum(slope, 1e-12) * design.spool_time_constant_s)
     if speed_min is None:
         speed_min = idle_spool_speed(T0_K, p0_Pa, M0, design)
     if speed_max is None:
         speed_max = max_spool_speed(T0_K, p0_Pa, M0, design)
-    blocked = ((speed >= speed_max) & (rate > 0.0)) | ((speed <= speed_min) & (rate < 0.0))
-    return np.where(blocked, 0.0, rate)
+    shape, A = _fm.stack_columns(speed, fuel_flow_kg_s, wf_ss, slope, speed_min, speed_max)
+    return _fm.unstack(_fm.spool_rate(A, float(design.spool_time_constant_s)), shape)[0]
 
 
 def thrust_controller(thrust_demand_N, net_thrust_N, integrator_kg_s, *,
@@ -455,7 +453,7 @@ def thrust_controller(thrust_demand_N, net_thrust_N, integrator_kg_s, *,
     -------
     fuel_flow_cmd_kg_s, dI_dt_kg_s2 : arrays
     """
-    demand = np.minimum(np.maximum(thrust_demand_N, np.minimum(thrust_min_N, 0.0)), thrust_max_N)
-    e = (demand - net_thrust_N) / thrust_ref_N * fuel_ref_kg_s   # error in fuel-flow units
-    return pi_controller(e, integrator_kg_s, gains.kp, gains.ki_1_s, fuel_min_kg_s, fuel_max_kg_s,
-                         gains.tracking_time_s)
+    shape, A = _fm.stack_columns(thrust_demand_N, net_thrust_N, integrator_kg_s, thrust_min_N, thrust_max_N,
+                                 fuel_min_kg_s, fuel_max_kg_s, thrust_ref_N, fuel_ref_kg_s)
+    return _fm.unstack(_fm.thrust_control(A, float(gains.kp), float(gains.ki_1_s), float(gains.tracking_time_s)),
+                       shape)

@@ -818,6 +818,43 @@ def pi_scalar(error, integ, kp, ki, lo, hi):
     return u, _pi_rate(error, raw, u, kp, ki, 0.0)
 
 
+@_inline
+def thrust_error_scalar(demand, net_thrust, thrust_min, thrust_max, thrust_ref, fuel_ref):
+    """The thrust controller's error in fuel-flow units: the demand clipped to
+    [min(thrust_min, 0), thrust_max] less the net thrust, over ``thrust_ref``, times ``fuel_ref``."""
+    dem = _min_c(_max_c(demand, _min_c(thrust_min, 0.0)), thrust_max)
+    return (dem - net_thrust) / thrust_ref * fuel_ref
+
+
+@_inline
+def spool_rate_scalar(speed, fuel_flow, steady_fuel_flow, slope, tau, speed_min, speed_max):
+    """dN/dt = (wf - wf_ss(N)) / (d wf_ss/dN · tau), zero where it would push N out of its band."""
+    rate = (fuel_flow - steady_fuel_flow) / (_max_c(slope, 1e-12) * tau)
+    blocked = (speed >= speed_max and rate > 0.0) or (speed <= speed_min and rate < 0.0)
+    return 0.0 if blocked else rate
+
+
+@_jit
+def thrust_control(A, kp, ki, tracking_time):
+    """The engine's PI fuel control per column; A rows demand, net thrust, integrator, thrust min,
+    thrust max, fuel min, fuel max, thrust ref, fuel ref. Returns (2, columns): fuel flow, dI/dt."""
+    out = np.empty((2, A.shape[1]))
+    for c in range(A.shape[1]):
+        e = thrust_error_scalar(A[0, c], A[1, c], A[3, c], A[4, c], A[7, c], A[8, c])
+        out[0, c], out[1, c] = pi_tracking_scalar(e, A[2, c], kp, ki, A[5, c], A[6, c], tracking_time)
+    return out
+
+
+@_jit
+def spool_rate(A, tau):
+    """:func:`spool_rate_scalar` per column; A rows speed, fuel flow, steady fuel flow, slope, speed
+    min, speed max. Returns (1, columns)."""
+    out = np.empty((1, A.shape[1]))
+    for c in range(A.shape[1]):
+        out[0, c] = spool_rate_scalar(A[0, c], A[1, c], A[2, c], A[3, c], tau, A[4, c], A[5, c])
+    return out
+
+
 @_jit
 def pi_control(A, kp, ki, tracking_time):
     """:func:`pi_tracking_scalar` per column; A rows error, integrator, lower, upper limit. Returns

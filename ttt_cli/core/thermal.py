@@ -35,27 +35,10 @@ def pump_outlet_temp_K(fluid: Fluid, temp_in_K, shaft_power_W, mdot_kg_s):
     return _fm.unstack(_fm.pump_outlet_temp(fluid._pack, A), shape)[0]
 
 
-def tank_temperature_rate_K_s(mass_kg, cp_J_kg_K, temp_K, mdot_return_kg_s, h_return_J_kg, h_tank_J_kg, heat_W):
-    """Well-mixed tank: d(m h)/dt = ṁ_ret h_ret − ṁ_out h + Q with dm/dt = ṁ_ret − ṁ_out gives
-    m c dT/dt = ṁ_ret (h_ret − h) + Q (what leaves, leaves at the tank state)."""
-    return (mdot_return_kg_s * (h_return_J_kg - h_tank_J_kg) + heat_W) / (np.maximum(mass_kg, 1.0) * cp_J_kg_K)
-
-
 def tank_heating_closed_form_K(temp0_K, heat_W, cp_J_kg_K, mass0_kg, burn_kg_s, t_s):
     """Analytic tank temperature for constant heat input and constant draw-off, no return flow:
     m(t) = m0 − ṁ t, m c dT/dt = Q  ⇒  T = T0 + Q/(ṁ c) · ln(m0/m(t))."""
     return temp0_K + heat_W / (burn_kg_s * cp_J_kg_K) * np.log(mass0_kg / (mass0_kg - burn_kg_s * t_s))
-
-
-def bearing_heat_W(ua_W_K, bearing_temp_K, oil_temp_K):
-    """Heat from an engine bearing node to the oil: Q = hA (T_bearing − T_oil) (negative cools)."""
-    return ua_W_K * (bearing_temp_K - oil_temp_K)
-
-
-def mix_enthalpy_J_kg(mdot_a, h_a, mdot_b, h_b):
-    """Adiabatic mixing of two streams of one fluid: flow-weighted enthalpy (zero flow → mean)."""
-    total = mdot_a + mdot_b
-    return np.where(total > 1e-12, (mdot_a * h_a + mdot_b * h_b) / np.maximum(total, 1e-12), 0.5 * (h_a + h_b))
 
 
 def temp_from_enthalpy_K(fluid: Fluid, h_J_kg, guess_K):

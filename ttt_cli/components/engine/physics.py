@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from numba import njit
 
-from ...core.fastmath import _cycle_col, _max_c, _min_c, _spool_limits_col, _ssff_col
+from ...core.fastmath import (_cycle_col, _max_c, _spool_limits_col, _ssff_col, pi_tracking_scalar,
+                              spool_rate_scalar, thrust_error_scalar)
 
 # limits: parameters, signals
 L_W2C, L_D, L_E = 0, 1, 29
@@ -47,15 +48,11 @@ def engine(c, Y, F, S, so, io, P, eng):
     integ = Y[so + 1, c]
     _cycle_col(n, t0, p0, m, P[E_W2C], 0.0, 0.0, d, eng, 0)
     fn = eng[0, 0]
-    dem = _min_c(_max_c(S[io[DEMAND], c] / count, _min_c(S[io[FIDLE], c], 0.0)), S[io[FMAX], c])
-    e = (dem - fn) / P[E_FREF_T] * P[E_FREF_WF]
-    raw = P[E_KP] * e + integ
-    wf = _min_c(_max_c(raw, S[io[WFIDLE], c]), S[io[WFMAX], c])
-    d_integ = P[E_KI] * e + (wf - raw) / P[E_TT]
+    e = thrust_error_scalar(S[io[DEMAND], c] / count, fn, S[io[FIDLE], c], S[io[FMAX], c], P[E_FREF_T],
+                            P[E_FREF_WF])
+    wf, d_integ = pi_tracking_scalar(e, integ, P[E_KP], P[E_KI], S[io[WFIDLE], c], S[io[WFMAX], c], P[E_TT])
     wf_ss, slope = _ssff_col(n, t0, p0, m, P[E_W2C], 0.0, d)
-    rate = (wf - wf_ss) / (_max_c(slope, 1e-12) * P[E_TAU])
-    blocked = (n >= S[io[NMAX], c] and rate > 0.0) or (n <= S[io[IDLE], c] and rate < 0.0)
-    F[so, c] = 0.0 if blocked else rate
+    F[so, c] = spool_rate_scalar(n, wf, wf_ss, slope, P[E_TAU], S[io[IDLE], c], S[io[NMAX], c])
     F[so + 1, c] = d_integ
     S[io[NET], c] = fn
     S[io[WF], c] = wf

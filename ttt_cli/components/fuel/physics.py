@@ -20,6 +20,22 @@ N_FIXED = 5
 
 
 @njit(cache=True, error_model="numpy")
+def tank_temperature_rate(mass, cp, temp, mdot_return, h_return, h_tank, heat):
+    """dT/dt [K/s] of a well-mixed tank of ``mass`` [kg] (floored at 1 kg): the return flow [kg/s] at
+    enthalpy ``h_return`` and ``heat`` [W] in, what leaves leaves at the tank state."""
+    return (mdot_return * (h_return - h_tank) + heat) / (_max_c(mass, 1.0) * cp)
+
+
+@njit(cache=True, error_model="numpy")
+def mix_enthalpy(mdot_a, h_a, mdot_b, h_b):
+    """Adiabatic mix of two streams of one fluid [J/kg]: flow-weighted; both flows zero → the mean."""
+    total = mdot_a + mdot_b
+    if total > 1e-12:
+        return (mdot_a * h_a + mdot_b * h_b) / _max_c(total, 1e-12)
+    return 0.5 * (h_a + h_b)
+
+
+@njit(cache=True, error_model="numpy")
 def fuel_publish(c, Y, S, so, io):
     S[io[MASS], c] = Y[so, c]
     S[io[TANK_T], c] = Y[so + 1, c]
@@ -37,16 +53,13 @@ def fuel_system(c, Y, F, S, so, io, P, cap, want_cap):
     valve, d_integ = pi_scalar(P[SETPOINT] - S[io[LCA], c], Y[so + 2, c], P[KP], P[KI], 0.0, 1.0)
     m_hx = (1.0 - valve) * total
     m_by = total - m_hx
-    h_pump = f_enthalpy(pk, t_pump)
-    h_hx = f_enthalpy(pk, S[io[HX_OUT], c])
-    both = m_hx + m_by
-    h_mix = (m_hx * h_hx + m_by * h_pump) / _max_c(both, 1e-12) if both > 1e-12 else 0.5 * (h_hx + h_pump)
+    h_mix = mix_enthalpy(m_hx, f_enthalpy(pk, S[io[HX_OUT], c]), m_by, f_enthalpy(pk, t_pump))
     t_feed = S[io[FEED], c]
     burn = S[io[BURN], c]
     recirc = _max_c(total - burn, 0.0)
     cp = f_cp(pk, tank_t)
     h_tank = f_enthalpy(pk, tank_t)
-    d_temp = (recirc * (f_enthalpy(pk, t_feed) - h_tank) + S[io[LOAD], c]) / (_max_c(mass, 1.0) * cp)
+    d_temp = tank_temperature_rate(mass, cp, tank_t, recirc, f_enthalpy(pk, t_feed), h_tank, S[io[LOAD], c])
     F[so, c] = -burn
     F[so + 1, c] = d_temp
     F[so + 2, c] = d_integ
