@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ...core.thermal import pump as map_pump
-from ...plugins.protocols import PumpPerformance
+from ...framework.protocols import PumpPerformance
 
 
 class MapPump:
