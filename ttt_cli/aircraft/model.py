@@ -67,7 +67,7 @@ class CompiledRHS:
         if p.slots:
             share(S, cap, tb)
             self._shared += [S, cap, tb]
-        return (S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub, p.order_der,
+        return (S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub, p.order_solver,
                 p.time_rows, p.const_rows, p.const_vals, self.tcache, self.freeze, m.wk, m.eng,
                 cap, m.model_id, 0, tb, self.tfix)
 

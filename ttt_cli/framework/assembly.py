@@ -126,6 +126,7 @@ class Plan:
     order_time: np.ndarray
     order_pub: np.ndarray
     order_der: np.ndarray
+    order_solver: np.ndarray                 # the part of order_der the derivatives need (no output-only sums)
     time_rows: np.ndarray
     const_rows: np.ndarray
     const_vals: np.ndarray
@@ -274,6 +275,15 @@ def assemble(arch: Architecture, params, components: Mapping[str, Any], context:
         done.add(i)
         pending.remove(i)
 
+    # what the derivatives need: instances with states and, transitively, what feeds them
+    needed = {i for i, b in enumerate(built) if b.states}
+    todo = list(needed)
+    while todo:
+        for d in deps[todo.pop()]:
+            if d not in needed:
+                needed.add(d)
+                todo.append(d)
+
     # states
     st_off, specs, y0, state_offset = [], [], [], {}
     for name, b in zip(names, built):
@@ -294,7 +304,9 @@ def assemble(arch: Architecture, params, components: Mapping[str, Any], context:
         P=np.concatenate([b.params for b in built]).astype(np.float64),
         order_time=np.array(time_idx, dtype=np.int64),
         order_pub=np.array([i for i, b in enumerate(built) if b.kind.published], dtype=np.int64),
-        order_der=np.array(order, dtype=np.int64), time_rows=np.array(time_rows, dtype=np.int64),
+        order_der=np.array(order, dtype=np.int64),
+        order_solver=np.array([i for i in order if i in needed], dtype=np.int64),
+        time_rows=np.array(time_rows, dtype=np.int64),
         const_rows=np.array(sorted(consts.values()), dtype=np.int64),
         const_vals=np.array([const_vals[r - len(rows)] for r in sorted(consts.values())], dtype=np.float64),
         slots=slots, n_signals=len(rows) + len(consts), ledger=ledger)
