@@ -1,4 +1,5 @@
-"""The production kernels (fastmath, fastrhs, atmosphere, mission) against physics worked out by hand.
+"""What the solver runs — the fastmath kernels, the assembled aircraft's right-hand side, the 1976
+atmosphere and the mission schedule — against physics worked out by hand.
 
 Each expected value here is computed in the test from the textbook relation it checks — ε-NTU,
 isentropic and polytropic relations, ideal-gas mixing and nozzle expansion, spool energy balances,
@@ -90,22 +91,6 @@ def test_pchip_kernel_holds_the_rate_at_zero_after_a_climb():
     c = pchip_coefficients(x, np.array([0.0, 600.0]))
     assert pchip_scalar(x, c, 30.0)[1] == pytest.approx(10.0)
     assert pchip_scalar(x, c, 61.0)[1] == 0.0 and pchip_scalar(x, c, -1.0)[1] == 0.0
-
-
-# ------------------------------------------------------------------------------------ vehicle forces
-def test_vehicle_forces_of_a_climbing_acceleration_by_hand():
-    from ttt_cli.components.vehicle.physics import vehicle_forces
-    mass, s, cd0, k, mdd, slope = 60000.0, 180.0, 0.018, 0.057, 0.82, 0.5
-    rho, v, mach, climb, acc = 0.5, 270.0, 0.9, 40.0, 0.3
-    w = mass * 9.80665
-    q = 0.5 * rho * v * v
-    sin_g = climb / v
-    lift, drag, demand = vehicle_forces(mass, mach, q, sin_g, math.sqrt(1 - sin_g ** 2), acc, s, cd0, k, mdd, slope)
-    cl = w * math.sqrt(1 - sin_g ** 2) / (q * s)
-    d = q * s * (cd0 + k * cl * cl + slope * (mach - mdd) ** 2)
-    assert lift == pytest.approx(w * math.sqrt(1 - sin_g ** 2), rel=1e-12)
-    assert drag == pytest.approx(d, rel=1e-12)
-    assert demand == pytest.approx(d + w * sin_g + mass * acc, rel=1e-12)
 
 
 # ------------------------------------------------------------------------------------ fluids

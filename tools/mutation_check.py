@@ -32,7 +32,7 @@ such a test notices is not pinned by physics. ``--with-twins`` runs them too.
 
 Usage (from the repository root, with the project's venv active)::
 
-    python tools/mutation_check.py                 # the whole list (~12 min on 2 cores)
+    python tools/mutation_check.py                 # the whole list (~12-20 min on 2 cores)
     python tools/mutation_check.py --list          # ids, files and descriptions
     python tools/mutation_check.py --only hx-wall-sign --only nu-db-exp
     python tools/mutation_check.py --tests "tests/test_heat_exchanger.py" --only hx-wall-sign
