@@ -10,7 +10,7 @@ from ttt_cli.aircraft import architecture as arch
 from ttt_cli.aircraft.model import AircraftModel
 from ttt_cli.core.errors import InputError
 from ttt_cli.core.schema import ParamSpec
-from ttt_cli.core.tms_params import hx_params
+from ttt_cli.components.heat_exchange.params import hx_params
 from ttt_cli.framework.assembly import Architecture, Instance
 
 LCA = "hx.pao_ram.a_out_temp"

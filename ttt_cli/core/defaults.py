@@ -80,7 +80,7 @@ MISSION = TableSpec(
 
 
 def engine_params() -> tuple[ParamSpec, ...]:
-    from .engine_params import ENGINE
+    from ..components.engine.params import ENGINE
     return ENGINE
 
 

@@ -10,39 +10,12 @@ from __future__ import annotations
 import numpy as np
 
 from .maps import generic_compressor_map, generic_pump_map, generic_turbine_map
+from ..components.heat_exchange.params import hx_params
+from ..components.pumps.params import pump_params
 from .schema import ColumnSpec, ParamSpec, TableSpec
 
 P = ParamSpec
 FLUID_NAMES = None  # fluids come from the registry (plugins may add some): validated at model build
-
-# ---------------------------------------------------------------------------------- exchangers
-HX_FIELDS = ("model", "fluid_a", "fluid_b", "n_nodes", "tube_diameter", "tube_count", "area", "wall_mass",
-             "wall_cp", "volume_a", "volume_b")
-
-
-def hx_params(name: str, title: str, fluid_a: str, fluid_b: str, *, diameter_in: float, tubes: int,
-              area_ft2: float, wall_lb: float, vol_a_gal: float, vol_b_gal: float, why: str) -> tuple[ParamSpec, ...]:
-    """The rows of one heat exchanger (stream a / stream b; neither is declared hot)."""
-    pre = f"hx.{name}"
-    return (
-        P(f"{pre}.model", "ttt.counterflow", "", f"{title}: heat-exchanger model", "built-in transient "
-          "N-node counterflow (paper III.B)", kind="choice"),
-        P(f"{pre}.fluid_a", fluid_a, "", f"{title}: fluid of stream a", "architecture", kind="choice"),
-        P(f"{pre}.fluid_b", fluid_b, "", f"{title}: fluid of stream b", "architecture", kind="choice"),
-        P(f"{pre}.n_nodes", 3, "-", f"{title}: number of nodes", "paper: three nodes", 1, 50, kind="int"),
-        P(f"{pre}.tube_diameter", diameter_in, "in", f"{title}: tube (hydraulic) diameter",
-          "compact tube-and-shell practice", 0.01, 4.0),
-        P(f"{pre}.tube_count", tubes, "-", f"{title}: number of parallel tubes (passages) per stream", why,
-          1, 100000, kind="int"),
-        P(f"{pre}.area", area_ft2, "ft^2", f"{title}: heat-transfer (cell) area", why, 0.01, 10000.0),
-        P(f"{pre}.wall_mass", wall_lb, "lb", f"{title}: wall (core) mass", "aluminium core ~ area x 0.9 lb/ft^2",
-          0.01, 10000.0),
-        P(f"{pre}.wall_cp", 0.215, "BTU/(lb*degF)", f"{title}: wall material specific heat",
-          "aluminium 6061: 0.215 BTU/(lb F)", 0.01, 2.0),
-        P(f"{pre}.volume_a", vol_a_gal, "gal", f"{title}: fluid volume of stream a", "core passages", 1e-5, 1000.0),
-        P(f"{pre}.volume_b", vol_b_gal, "gal", f"{title}: fluid volume of stream b", "core passages", 1e-5, 1000.0),
-    )
-
 
 HEAT_EXCHANGERS = (
     hx_params("pao_fuel", "PAO -> fuel exchanger", "pao", "jp8", diameter_in=0.08, tubes=300, area_ft2=30.0,
@@ -58,28 +31,6 @@ HEAT_EXCHANGERS = (
               area_ft2=500.0, wall_lb=200.0, vol_a_gal=10.0, vol_b_gal=60.0,
               why="fan-duct core rejecting ~300 kW: UA ~16 kW/K, NTU ~9 on the loop side"),
 )
-
-
-def pump_params(name: str, title: str, *, drive: str, pressure_ratio: float, why_pr: str, inlet_psia: float,
-                why_inlet: str, efficiency: float, why_eta: str) -> tuple[ParamSpec, ...]:
-    """The rows of one pump: model, map, drive (geared to the spool or a fixed electric speed), duty."""
-    pre = f"pump.{name}"
-    rows = [
-        P(f"{pre}.model", "ttt.map", "", f"{title}: pump model", "built-in map pump (paper III.C)", kind="choice"),
-        P(f"{pre}.map", name, "", f"{title}: map name in the PumpMaps sheet", "PumpMaps", kind="choice"),
-    ]
-    if drive == "spool":
-        rows.append(P(f"{pre}.gear_ratio", 1.0, "-", f"{title}: pump speed fraction per engine spool speed fraction",
-                      "constant gear ratio (paper)", 0.05, 5.0))
-    else:
-        rows.append(P(f"{pre}.speed", 1.0, "-", f"{title}: pump speed fraction (electric drive)", "constant-speed motor",
-                      0.05, 2.0))
-    rows += [
-        P(f"{pre}.pressure_ratio", pressure_ratio, "-", f"{title}: pressure ratio", why_pr, 1.0, 200.0),
-        P(f"{pre}.inlet_pressure", inlet_psia, "psia", f"{title}: inlet pressure", why_inlet, 1.0, 500.0),
-        P(f"{pre}.efficiency", efficiency, "-", f"{title}: efficiency", why_eta, 0.05, 1.0),
-    ]
-    return tuple(rows)
 
 
 PUMPS = (

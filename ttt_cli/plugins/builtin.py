@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from ..components.engine.model import Turbofan
 from ..components.pumps.model import MapPump
-from ..core.engine_params import design_from_params, gains_from_params
+from ..components.engine.params import design_from_params, gains_from_params
 from ..core.fluids import BUILTIN_FLUIDS
 from ..core.heat_exchanger import CounterflowHeatExchanger, HeatExchangerGeometry
 from .hookspecs import hookimpl

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 from dataclasses import fields
 
-from . import units
-from .engine import ThrustControllerGains, TurbofanDesign
-from .schema import ParamSpec
+from ...core import units
+from ...core.engine import ThrustControllerGains, TurbofanDesign
+from ...core.schema import ParamSpec
 
 # (design field, template unit, lo, hi, description, source)
 _DESIGN_ROWS = (
