@@ -19,7 +19,7 @@ from ..core.errors import ModelError, SimulationError
 from ..core.faults import FaultMonitor
 from ..core.results import Result
 from ..framework.assembly import Architecture, Plan, assemble
-from ..solver.integrate import SolverSettings, integrate
+from ..solver.integrate import SolverSettings, integrate, output_grid
 from ..solver.ndf import rhs_columns, share, unshare
 from .architecture import DEFAULT
 
@@ -67,9 +67,9 @@ class CompiledRHS:
         if p.slots:
             share(S, cap, tb)
             self._shared += [S, cap, tb]
-        return (S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub, p.order_solver,
-                p.time_rows, p.const_rows, p.const_vals, self.tcache, self.freeze, m.wk, m.eng,
-                cap, m.model_id, 0, tb, self.tfix)
+        # the layout kernel._aircraft_rhs unpacks
+        return (S, *p.kernel_arrays(p.order_solver), self.tcache, self.freeze, m.wk, m.eng, cap, m.model_id, 0, tb,
+                self.tfix)
 
     def __del__(self):
         unshare(*getattr(self, "_shared", ()))
@@ -158,8 +158,7 @@ class AircraftModel:
                                                            dtype=np.int64)
         share(tv, Y, F, S, cap)
         try:
-            kernel.evaluate(tv, Y, F, S, p.codes, p.st_off, p.io_off, p.io, p.p_off, p.P, p.order_time, p.order_pub,
-                            order, p.time_rows, p.const_rows, p.const_vals, np.zeros(2 + p.time_rows.size),
+            kernel.evaluate(tv, Y, F, S, *p.kernel_arrays(order), np.zeros(2 + p.time_rows.size),
                             np.zeros(p.n_states, dtype=np.int64), self.wk, self.eng, cap, want_cap, self.model_id)
         finally:
             unshare(tv, Y, F, S, cap)
@@ -272,8 +271,7 @@ class AircraftModel:
         scales = self.state_scales()
         y0, _ = self._settled_initial_state(scales)
         t_end = self.mission.duration_s
-        step = self.settings.output_step_s
-        t_eval = np.arange(int(np.floor(t_end / step + 1e-9)) + 1) * step
+        t_eval = output_grid(t_end, self.settings.output_step_s)
         specs = self.state_specs
         return ODEProblem(fun=self.rhs, y0=y0, t_span=(0.0, float(t_end)), t_eval=t_eval,
                           state_names=[st.name for st in specs], state_units=[st.unit for st in specs],

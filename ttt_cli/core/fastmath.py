@@ -819,6 +819,14 @@ def pi_scalar(error, integ, kp, ki, lo, hi):
 
 
 @_inline
+def node_temperature_rate(mass, cp, mdot_in, h_in, h, heat):
+    """dT/dt [K/s] of a well-mixed liquid node of ``mass`` [kg]: a stream of ``mdot_in`` [kg/s] enters
+    at enthalpy ``h_in`` and leaves at the node's ``h`` [J/kg], plus ``heat`` [W] in:
+    m c dT/dt = ṁ (h_in - h) + Q (tank, sump, reservoir)."""
+    return (mdot_in * (h_in - h) + heat) / (mass * cp)
+
+
+@_inline
 def thrust_error_scalar(demand, net_thrust, thrust_min, thrust_max, thrust_ref, fuel_ref):
     """The thrust controller's error in fuel-flow units: the demand clipped to
     [min(thrust_min, 0), thrust_max] less the net thrust, over ``thrust_ref``, times ``fuel_ref``."""

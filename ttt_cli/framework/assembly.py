@@ -141,6 +141,12 @@ class Plan:
     def row(self, signal: str) -> int:
         return self.rows[signal]
 
+    def kernel_arrays(self, order: np.ndarray) -> tuple:
+        """The plan as :func:`ttt_cli.components.kernel.evaluate` reads it (between S and its caches),
+        with ``order`` as the derivative phase's instances."""
+        return (self.codes, self.st_off, self.io_off, self.io, self.p_off, self.P, self.order_time, self.order_pub,
+                order, self.time_rows, self.const_rows, self.const_vals)
+
     def states_of(self, name: str) -> slice:
         i = self.names.index(name)
         return slice(self.state_offset[name], self.state_offset[name] + len(self.built[i].states))

@@ -131,6 +131,11 @@ class NDF:
         return int(self.iw[ndf.I_FILLED])
 
 
+def output_grid(t_end_s: float, step_s: float) -> np.ndarray:
+    """The output times 0, step, 2 step, … up to ``t_end_s`` (a last point within 1e-9 steps counts)."""
+    return np.arange(int(np.floor(t_end_s / step_s + 1e-9)) + 1) * step_s
+
+
 def _which(mask, names, limit: int = 6) -> tuple[list[str], str]:
     """The states ``mask`` marks, as a list and as text for a one-line message."""
     idx = np.flatnonzero(mask)
@@ -156,8 +161,7 @@ def integrate(fun: Callable, y0: np.ndarray, t_end_s: float, scales: np.ndarray,
     wall0 = time.perf_counter()
     y0 = np.asarray(y0, float)
     scales = np.asarray(scales, float)
-    n_out = int(np.floor(t_end_s / settings.output_step_s + 1e-9)) + 1
-    t_grid = np.arange(n_out) * settings.output_step_s
+    t_grid = output_grid(t_end_s, settings.output_step_s)
     if not np.isfinite(y0).all():
         found, text = _which(~np.isfinite(y0), names)
         raise SimulationError(f"non-finite initial state {at_time(0.0, where)}: {text}", 0.0, found)

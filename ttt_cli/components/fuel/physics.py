@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ...core.fastmath import _max_c, f_cp, f_enthalpy, f_temp_from_enthalpy, pi_scalar
+from ...core.fastmath import _max_c, f_cp, f_enthalpy, f_temp_from_enthalpy, node_temperature_rate, pi_scalar
 from ..packing import block
 
 COUNT, SETPOINT, KP, KI, FLUID = range(5)
@@ -23,7 +23,7 @@ N_FIXED = 5
 def tank_temperature_rate(mass, cp, temp, mdot_return, h_return, h_tank, heat):
     """dT/dt [K/s] of a well-mixed tank of ``mass`` [kg] (floored at 1 kg): the return flow [kg/s] at
     enthalpy ``h_return`` and ``heat`` [W] in, what leaves leaves at the tank state."""
-    return (mdot_return * (h_return - h_tank) + heat) / (_max_c(mass, 1.0) * cp)
+    return node_temperature_rate(_max_c(mass, 1.0), cp, mdot_return, h_return, h_tank, heat)
 
 
 @njit(cache=True, error_model="numpy")

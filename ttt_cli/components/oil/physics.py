@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ...core.fastmath import f_cp, f_enthalpy
+from ...core.fastmath import f_cp, f_enthalpy, node_temperature_rate
 from ..packing import block
 
 MASS, UA0, UA1, UA2, UA3, FLUID = range(6)
@@ -26,7 +26,8 @@ def oil_loop(c, Y, F, S, so, io, P, cap, want_cap):
     q = q + P[UA2] * (S[io[B2], c] - t)
     q = q + P[UA3] * (S[io[B3], c] - t)
     cp = f_cp(pk, t)
-    d = (S[io[PUMP_FLOW], c] * (f_enthalpy(pk, S[io[RETURN_T], c]) - f_enthalpy(pk, t)) + q) / (P[MASS] * cp)
+    d = node_temperature_rate(P[MASS], cp, S[io[PUMP_FLOW], c], f_enthalpy(pk, S[io[RETURN_T], c]),
+                              f_enthalpy(pk, t), q)
     F[so, c] = d
     S[io[HEAT], c] = q
     S[io[STORED], c] = P[MASS] * cp * d

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ...core.fastmath import _max_c, f_cp, f_enthalpy
+from ...core.fastmath import _max_c, f_cp, f_enthalpy, node_temperature_rate
 from ..packing import block
 
 MASS, FLUID = range(2)
@@ -24,7 +24,7 @@ def pao_loop(c, Y, F, S, so, io, P, cap, want_cap):
     m = S[io[PUMP_FLOW], c]
     h_ret = f_enthalpy(pk, S[io[SUPPLY_T], c]) + S[io[LOAD], c] / _max_c(m, 1e-9)
     cp = f_cp(pk, t)
-    d = m * (h_ret - f_enthalpy(pk, t)) / (P[MASS] * cp)
+    d = node_temperature_rate(P[MASS], cp, m, h_ret, f_enthalpy(pk, t), 0.0)
     F[so, c] = d
     S[io[STORED], c] = P[MASS] * cp * d
     if want_cap:
