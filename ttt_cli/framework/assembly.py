@@ -231,23 +231,18 @@ def assemble(arch: Architecture, params, components: Mapping[str, Any], context:
     for i, (name, b) in enumerate(zip(names, built)):
         for s in b.kind.outputs:
             producer[rows[f"{name}.{s}"]] = i
-    sum_index = {}
+    sum_terms = {}
     for s in sums:
-        sum_index[s.name] = len(names)
+        producer[rows[s.name]] = len(names)
         names.append(s.name)
-        w = []
-        for sig, weight in s.terms:
-            if isinstance(weight, str) and weight.startswith("count:"):
-                weight = counts[weight[6:]]
-            w.append(float(weight))
+        sum_terms[s.name] = s.terms
+        w = [float(counts[wt[6:]] if isinstance(wt, str) and wt.startswith("count:") else wt) for _, wt in s.terms]
         built.append(Built(sum_kind(len(s.terms)), np.array(w, dtype=np.float64)))
         counts[s.name] = 1
-        producer[rows[s.name]] = sum_index[s.name]
     for i, (name, b) in enumerate(zip(names, built)):
-        if i in sum_index.values():
-            terms = next(s for s in sums if s.name == name).terms
-            ins = [resolve(sig, f"{name} term {sig}") for sig, _ in terms]
-            io_lists.append(ins + [rows[name]])
+        if name in sum_terms:
+            ins = [resolve(sig, f"{name} term {sig}") for sig, _ in sum_terms[name]]
+            outs = [rows[name]]
         else:
             conn = insts[name].inputs
             missing = [x for x in b.kind.inputs if x not in conn]
@@ -258,9 +253,9 @@ def assemble(arch: Architecture, params, components: Mapping[str, Any], context:
                 problems.append(Problem(f"architecture: {name} has no input(s) {', '.join(extra)}; inputs: "
                                         f"{', '.join(b.kind.inputs)}"))
             ins = [resolve(conn[x], f"{name}.{x}") if x in conn else -1 for x in b.kind.inputs]
-            io_lists.append(ins + [rows[f"{name}.{s}"] for s in b.kind.published + b.kind.outputs])
-        n_in = len(io_lists[-1]) - (1 if i in sum_index.values() else len(b.kind.published) + len(b.kind.outputs))
-        deps.append({producer[r] for r in io_lists[-1][:n_in] if r in producer and producer[r] != i})
+            outs = [rows[f"{name}.{s}"] for s in b.kind.published + b.kind.outputs]
+        io_lists.append(ins + outs)
+        deps.append({producer[r] for r in ins if r in producer and producer[r] != i})
     if problems:
         raise InputError(problems, "invalid architecture")
 
