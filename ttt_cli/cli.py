@@ -302,7 +302,8 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         if problems:
             raise InputError(problems, "invalid study")
         d = _dry_run(study, plugins, workers, max_cases or _MAX)
-        console.print(f"study {escape(study.name)}: {d['method']}, {d['cases']:,} cases over "
+        at_most = "at most " if study.method == "optimize" else ""
+        console.print(f"study {escape(study.name)}: {d['method']}, {at_most}{d['cases']:,} cases over "
                       f"{len(d['parameters'])} parameter(s) ({escape(', '.join(d['parameters']))}), "
                       f"{d['workers']} worker(s)")
         first = ("the first compiled the kernels, once per machine" if d["compiled"]
@@ -355,6 +356,13 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         files, notes = write_study_outputs(study, out)
     finally:
         outcome.lock.release()
+    best = None
+    if study.method == "optimize" and outcome.optimization is not None:
+        from .study.report import write_best_design
+        try:
+            best = write_best_design(study, out, plugins)
+        except Exception as exc:  # noqa: BLE001 - the study's own outputs are written; say why this one is not
+            notes.append(f"the best design's run report could not be written: {type(exc).__name__}: {exc}")
     t_reports = time.perf_counter() - t_reports
     where = "the Dask cluster" if backend == "dask" else \
         f"{outcome.workers} worker{'s' if outcome.workers != 1 else ''}"
@@ -377,8 +385,34 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
                           + (f" (+{len(r['warnings']) - 1} more)" if len(r["warnings"]) > 1 else ""))
     for f in files:
         console.print(f"wrote {escape(str(f))}")
+    if study.method == "optimize" and outcome.optimization is not None:
+        _print_optimum(study, outcome.optimization, best)
     if outcome.failed:
         sys.exit(1)
+
+
+def _print_optimum(study, opt_outcome, best) -> None:
+    """The optimisation's answer: the best design, its objective and constraints, and where its run
+    report is."""
+    from rich.text import Text
+    from .report import verdict
+    from .study.optimize import reported_objective
+    e = opt_outcome.best()
+    if e is None:
+        console.print("[red]optimisation: no design was flown[/]")
+        return
+    what = "best feasible design" if e.feasible else "[red]no feasible design found[/]; least violation"
+    design = ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in e.overrides.items())
+    how = ("converged" if opt_outcome.converged else opt_outcome.message if opt_outcome.message.startswith("stopped")
+           else f"{opt_outcome.generations} of {study.optimize.generations} generations")
+    console.print(f"optimisation: {how} after the initial population, {len(opt_outcome.evaluations)} missions:")
+    console.print(f"  {what}: case {e.case_id}: {escape(design)}")
+    console.print(f"  {escape(study.optimize.objective_text)} = {reported_objective(e.objective, study):.6g}; "
+                  f"constraint violation {float(e.violation.sum()):.4g}")
+    if best is not None:
+        folder, result = best
+        console.print(Text("  ") + verdict(result, "us"))
+        console.print(f"  its full run report (limits, dashboard, time series): {escape(str(folder))}")
 
 
 @main.command("plugins")

@@ -811,6 +811,50 @@ def _(tmp):
     return study(tmp, 'method = "montecarlo"\n' + textwrap.dedent(ONE_CASE))
 
 
+OPTIMIZE = """
+    name = "hostile"
+    method = "optimize"
+    workers = 1
+    metrics = ["max:lca_supply_temp_degF"]
+    [parameters]
+    "pao.reservoir_mass" = { bounds = [30, 90] }
+    [optimize]
+    objective = "max:lca_supply_temp_degF"
+    population = 5
+    generations = 1
+"""
+
+
+@case("st-optimize-everything-wrong", "an [optimize] table wrong in every key", 2, "s.toml",
+      "optimize.objective", "optimize.sense", "'minimize' or 'maximize'", "optimize.constraints[1]",
+      "METRIC >= NUMBER", "optimize.population", "whole number >= 5", "optimize.generations",
+      "optimize.sede", "did you mean 'seed'", "parameters.hx.pao_air.n_nodes.bounds", "whole-number bounds")
+def _(tmp):
+    body = OPTIMIZE.replace('objective = "max:lca_supply_temp_degF"', 'objective = 3\nsense = "smallest"\n'
+                            'constraints = ["passed", "margin:lca_supply_temp > 2"]\nsede = 1')
+    body = body.replace("population = 5", "population = 4").replace("generations = 1", "generations = 0")
+    body = body.replace('"pao.reservoir_mass" = { bounds = [30, 90] }',
+                        '"pao.reservoir_mass" = { bounds = [30, 90] }\n    '
+                        '"hx.pao_air.n_nodes" = { bounds = [2.5, 6], integer = true }')
+    return study(tmp, body)
+
+
+@case("st-optimize-unknown-metric", "an objective and a constraint on metrics that do not exist", 2, "s.toml",
+      "unknown channel 'lca_suply_temp_degF'", "no limit on 'fuel_temp'")
+def _(tmp):
+    body = OPTIMIZE.replace('objective = "max:lca_supply_temp_degF"', 'objective = "max:lca_suply_temp_degF"\n'
+                            'constraints = ["margin:fuel_temp >= 1"]')
+    return study(tmp, body)
+
+
+@case("st-choices-in-sobol", "categorical choices in a Sobol' study", 2, "s.toml",
+      "parameters.pao.fluid.choices", "categorical choices work in grid and optimize studies")
+def _(tmp):
+    return study(tmp, SOBOL.replace('"pao.reservoir_mass" = { bounds = [30, 90] }',
+                                    '"pao.reservoir_mass" = { bounds = [30, 90] }\n    '
+                                    '"pao.fluid" = { choices = ["pao", "water"] }'))
+
+
 @case("st-workers-0", "workers = 0", 2, "s.toml", "workers", "is 0", "whole number >= 1")
 def _(tmp):
     return study(tmp, ONE_CASE.replace("workers = 1", "workers = 0"))

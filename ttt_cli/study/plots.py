@@ -11,7 +11,10 @@
   parameter; in a grid, one line per level of the other parameter (two parameters) or the mean over
   the others (three or more); failed cases marked along the bottom;
 - ``passfail_map.png`` and ``grid_<metric>.png`` (grids over exactly two parameters): the grid coloured
-  PASS / FAIL / run failed, and a heat map of each numeric metric (``passed`` is the pass/fail map).
+  PASS / FAIL / run failed, and a heat map of each numeric metric (``passed`` is the pass/fail map);
+- ``convergence.png`` and ``design_map.png`` (optimisations): the objective and the constraint
+  violation of every design in the order flown, with the best so far; and the designs flown in the
+  plane of each pair of design variables (feasible ones coloured by objective, the best starred).
 
 Metric names are sanitised for file names (``max:lca_supply_temp_degF`` → ``max_lca_supply_temp_degF``).
 Parameters are labelled in their template units (from the schema), metrics in the unit their name
@@ -83,7 +86,7 @@ class _Context:
         self.limits = None       # the Limits sheet (channel, min, max, unit) or None
         try:
             import ttt_cli
-            base = ttt_cli.load_params(study.params_path, plugins=study.plugins)
+            base = ttt_cli.load_params(study.params_path)
             self.schema = base.schema
             self.limits = base.table("Limits")
         except Exception:  # noqa: BLE001 - plots without limits rather than no plots
@@ -438,21 +441,23 @@ def plot_metric_vs_params(study: Study, ctx: _Context, cases: pd.DataFrame, metr
 
     for k, pname in enumerate(params):
         ax = fig.add_subplot(nrows, ncols, k + 1)
-        xv = pd.to_numeric(cases[pname], errors="coerce").to_numpy(float) if pname in cases else \
-            np.full(len(cases), np.nan)
+        xv, xticks, xlabels = _axis_values(study, cases, pname) if pname in cases else \
+            (np.full(len(cases), np.nan), None, None)
         if study.method == "grid":
             levels = next(p.levels for p in study.parameters if p.name == pname)
+            if xticks is not None:                    # choices: drawn at their index
+                levels = tuple(float(i) for i in xticks)
             others = [p for p in study.parameters if p.name != pname]
             if len(others) == 1:
                 other = others[0]
-                ov = pd.to_numeric(cases[other.name], errors="coerce").to_numpy(float)
+                ov, oticks, _ = _axis_values(study, cases, other.name)
                 cmap = _level_cmap()
                 n_lv = len(other.levels)
                 # 0/1 lines of different levels would hide each other: spread them a little
                 spread = 0.05 if metric == "passed" and n_lv > 1 else 0.0
                 level_handles = []
                 for j, lvl in enumerate(other.levels):
-                    sel = np.isclose(ov, lvl)
+                    sel = np.isclose(ov, j if oticks is not None else lvl)
                     order = np.argsort(xv[sel])
                     colour = cmap(j / max(1, n_lv - 1))
                     dy = spread * (j - (n_lv - 1) / 2) / max(1, (n_lv - 1) / 2)
@@ -473,8 +478,10 @@ def plot_metric_vs_params(study: Study, ctx: _Context, cases: pd.DataFrame, metr
                                 label="mean over the other parameters" if others else "case")
                 if others:
                     keep(ln)
-            ax.set_xticks(list(levels), [_num(v) for v in levels])
+            ax.set_xticks(list(levels), xlabels or [_num(v) for v in levels])
         else:
+            if xticks is not None:
+                ax.set_xticks(xticks, xlabels)
             colours = np.array([C_VALUE] * len(cases), dtype=object)
             if passed is not None and metric != "passed":
                 colours = np.where(passed == 1, C_PASS, np.where(passed == 0, C_FAIL, C_VALUE))
@@ -535,19 +542,21 @@ def _grid_index(study: Study, cases: pd.DataFrame):
     px, py = study.parameters
     xs, ys = np.asarray(px.levels), np.asarray(py.levels)
     cell = {}
-    xv = pd.to_numeric(cases[px.name], errors="coerce").to_numpy(float)
-    yv = pd.to_numeric(cases[py.name], errors="coerce").to_numpy(float)
+    xv, _, _ = _axis_values(study, cases, px.name)       # a choice: its index
+    yv, _, _ = _axis_values(study, cases, py.name)
+    xpos = np.arange(len(xs)) if px.categorical else xs
+    ypos = np.arange(len(ys)) if py.categorical else ys
     for r in range(len(cases)):
-        ix = np.nonzero(np.isclose(xs, xv[r]))[0]
-        iy = np.nonzero(np.isclose(ys, yv[r]))[0]
+        ix = np.nonzero(np.isclose(xpos, xv[r]))[0]
+        iy = np.nonzero(np.isclose(ypos, yv[r]))[0]
         if len(ix) and len(iy):
             cell[(int(ix[0]), int(iy[0]))] = r
     return px, py, xs, ys, cell
 
 
 def _grid_axes(ax, ctx: _Context, px, py, xs, ys) -> None:
-    ax.set_xticks(range(len(xs)), [_num(v) for v in xs])
-    ax.set_yticks(range(len(ys)), [_num(v) for v in ys])
+    ax.set_xticks(range(len(xs)), [str(v) if px.categorical else _num(v) for v in xs])
+    ax.set_yticks(range(len(ys)), [str(v) if py.categorical else _num(v) for v in ys])
     ax.set_xlim(-0.5, len(xs) - 0.5)
     ax.set_ylim(-0.5, len(ys) - 0.5)
     ax.set_xlabel(ctx.param_label(px.name) + "  (grid levels)")
@@ -697,8 +706,148 @@ def _screened(study: Study, morris_df: pd.DataFrame | None, metric: str) -> Stud
     return replace(study, parameters=tuple(p for p in study.parameters if p.name in top))
 
 
+# --- optimisation ------------------------------------------------------------------------------------------
+
+MAP_VARIABLES = 4        # design-map panels: every pair of the first four design variables
+
+
+def _objective_label(study: Study, ctx: _Context) -> str:
+    opt = study.optimize
+    if len(opt.objective) == 1 and opt.objective[0][1] == 1.0:
+        return ctx.metric(opt.objective[0][0]).axis_label
+    return "objective: " + " + ".join(f"{w:g} x {m}" for m, w in opt.objective)
+
+
+def _generation_lines(ax, history: pd.DataFrame) -> None:
+    """Dotted lines where each generation starts, numbered along the top (at most ~12 labels)."""
+    starts = history.groupby("generation").head(1)
+    step = max(1, math.ceil(len(starts) / 12))
+    for j, (_i, row) in enumerate(starts.iterrows()):
+        x = float(history.index.get_loc(_i)) + 0.5
+        ax.axvline(x, color="0.75", ls=":", lw=0.9, zorder=0)
+        if j % step == 0:
+            ax.text(x + 0.3, 1.0, f"g{int(row['generation'])}", transform=ax.get_xaxis_transform(), fontsize=7.5,
+                    color="0.4", va="bottom", ha="left")
+
+
+def plot_convergence(study: Study, ctx: _Context, history: pd.DataFrame, path: Path) -> Path:
+    """Objective (top) and constraint violation (bottom) of every design in the order flown."""
+    fig = _new_figure(figsize=(10, 7.6))
+    top, bottom = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    n = np.arange(1, len(history) + 1)
+    feas = history["feasible"].to_numpy(bool)
+    obj = pd.to_numeric(history["objective"], errors="coerce").to_numpy(float)
+    viol = pd.to_numeric(history["violation"], errors="coerce").to_numpy(float)
+    top.scatter(n[~feas], obj[~feas], s=14, color=C_FAIL, alpha=0.35, edgecolors="none",
+                label=f"infeasible design ({int((~feas).sum())})")
+    top.scatter(n[feas], obj[feas], s=22, color=C_PASS, alpha=0.85, edgecolors="none",
+                label=f"feasible design ({int(feas.sum())})")
+    best = pd.to_numeric(history["best_so_far"], errors="coerce").to_numpy(float)
+    if np.isfinite(best).any():
+        top.step(n, best, where="post", color="black", lw=1.8, label="best feasible so far")
+        top.set_title(f"best feasible objective {best[-1]:.6g} after {len(history)} missions", fontsize=10)
+    else:
+        top.set_title(f"no feasible design in {len(history)} missions", fontsize=10, color=C_FAIL)
+    top.set_ylabel(_objective_label(study, ctx))
+    top.grid(True, alpha=0.3)
+    _generation_lines(top, history)
+    _legend_below(top, top.get_legend_handles_labels()[0], offset=-0.12)
+    bottom.scatter(n, np.where(viol > 0, viol, np.nan), s=14, color=C_FAIL, alpha=0.6, edgecolors="none",
+                   label="violation of an infeasible design")
+    least = np.minimum.accumulate(np.where(np.isfinite(viol), viol, np.inf))
+    shown = np.where(least > 0, least, np.nan)
+    bottom.step(n, shown, where="post", color="black", lw=1.6, label="least violation so far (gone: feasible)")
+    if np.isfinite(np.where(viol > 0, viol, np.nan)).any():
+        bottom.set_yscale("log")
+    else:
+        bottom.text(0.5, 0.5, "every design met every constraint", transform=bottom.transAxes, ha="center",
+                    va="center", color="0.3", fontsize=11)
+        bottom.set_yticks([0.0])
+    bottom.set_ylabel("constraint violation (limit units; 0 = feasible)")
+    bottom.set_xlabel("missions flown, in the order the optimiser asked (g = generation)")
+    bottom.grid(True, alpha=0.3, which="both")
+    _generation_lines(bottom, history)
+    _legend_below(bottom, bottom.get_legend_handles_labels()[0], offset=-0.2)
+    for ax in (top, bottom):
+        ax.set_xlim(0, len(history) + 1)
+    cons = "; ".join(c.text for c in study.optimize.constraints) or "none"
+    fig.suptitle(f"{study.name}: {study.optimize.sense} {study.optimize.objective_text.split(' ', 1)[1]} — "
+                 f"constraints: {cons}", fontsize=11, fontweight="bold")
+    return _save(fig, path)
+
+
+def _axis_values(study: Study, frame: pd.DataFrame, name: str):
+    """(values on the axis, tick positions, tick labels), ticks and labels None for a number: a choice
+    (a model, fluid or mission name) is drawn at its index in the study's list."""
+    p = next(p for p in study.parameters if p.name == name)
+    if p.categorical:
+        index = {c: i for i, c in enumerate(p.levels)}
+        return frame[name].map(index).to_numpy(float), list(range(len(p.levels))), list(p.levels)
+    return pd.to_numeric(frame[name], errors="coerce").to_numpy(float), None, None
+
+
+def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, path: Path) -> Path:
+    """The designs flown in the plane of each pair of design variables: infeasible ones as grey
+    crosses, feasible ones coloured by objective, the best as a star; one variable: objective vs it."""
+    names = [p.name for p in study.parameters][:MAP_VARIABLES]
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]] or [(names[0], None)]
+    ncols, nrows = _panel_grid(len(pairs))
+    fig = _new_figure(figsize=(max(6.8, 5.4 * ncols), 4.9 * nrows + 0.9))
+    feas = history["feasible"].to_numpy(bool)
+    obj = pd.to_numeric(history["objective"], errors="coerce").to_numpy(float)
+    ok_obj = obj[feas & np.isfinite(obj)]
+    norm = Normalize(float(ok_obj.min()), float(ok_obj.max()) if np.ptp(ok_obj) > 0 else float(ok_obj.min()) + 1) \
+        if ok_obj.size else None
+    best_id = None
+    if feas.any():
+        best_id = int(history.loc[feas].sort_values(["objective", "case_id"],
+                                                    ascending=[study.optimize.sense == "minimize", True])
+                      .iloc[0]["case_id"])
+    elif len(history):
+        best_id = int(history.sort_values(["violation", "case_id"]).iloc[0]["case_id"])
+    is_best = (history["case_id"] == best_id).to_numpy() if best_id is not None else np.zeros(len(history), bool)
+    sc = None
+    for k, (a, b) in enumerate(pairs):
+        ax = fig.add_subplot(nrows, ncols, k + 1)
+        xa, ta, la = _axis_values(study, history, a)
+        if b is None:
+            ya, tb, lb = obj, None, None
+        else:
+            ya, tb, lb = _axis_values(study, history, b)
+        ax.scatter(xa[~feas], ya[~feas], marker="x", s=18, color="0.55", lw=0.9, label="infeasible", zorder=2)
+        if feas.any():
+            sc = ax.scatter(xa[feas], ya[feas], c=obj[feas], cmap="viridis_r" if study.optimize.sense == "minimize"
+                            else "viridis", norm=norm, s=30, edgecolors="black", linewidths=0.3, zorder=3,
+                            label="feasible (colour: objective)")
+        if is_best.any():
+            ax.scatter(xa[is_best], ya[is_best], marker="*", s=320, color=C_FAIL, edgecolors="black", linewidths=0.8,
+                       zorder=5, label=f"best (case {best_id})")
+        for ticks, labels, setter in ((ta, la, ax.set_xticks), (tb, lb, ax.set_yticks)):
+            if ticks is not None:
+                setter(ticks, labels)
+        for p, setter in ((a, ax.set_xlim), (b, ax.set_ylim)):
+            pr = next((q for q in study.parameters if q.name == p), None)
+            if pr is not None and pr.bounds is not None:
+                pad = 0.03 * (pr.bounds[1] - pr.bounds[0])
+                setter(pr.bounds[0] - pad, pr.bounds[1] + pad)
+        ax.set_xlabel(ctx.param_label(a))
+        ax.set_ylabel(ctx.param_label(b) if b is not None else _objective_label(study, ctx))
+        ax.grid(True, alpha=0.3)
+        if k == 0:
+            handles = ax.get_legend_handles_labels()[0]
+    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), frameon=False, fontsize=9)
+    if sc is not None and pairs[0][1] is not None:
+        fig.colorbar(sc, ax=fig.axes, shrink=0.85, label=_objective_label(study, ctx))
+    more = f" (first {MAP_VARIABLES} of {len(study.parameters)} variables)" if len(study.parameters) > MAP_VARIABLES \
+        else ""
+    fig.suptitle(f"{study.name}: {int(feas.sum())} of {len(history)} designs feasible{more}", fontsize=12,
+                 fontweight="bold")
+    return _save(fig, path)
+
+
 def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | None, out_dir,
-                processes: int = 2, morris_df: pd.DataFrame | None = None) -> list[Path]:
+                processes: int = 2, morris_df: pd.DataFrame | None = None,
+                history_df: pd.DataFrame | None = None) -> list[Path]:
     """Every study figure into ``out_dir``, drawn by ``processes`` processes (see
     :func:`~ttt_cli.report.figure_workers.draw_forked`); returns the paths written (none for an empty
     study)."""
@@ -719,6 +868,9 @@ def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | N
     for m in metrics:
         jobs.append(partial(plot_metric_vs_params, _screened(study, morris_df, m), ctx, cases_df, m,
                             out_dir / f"metric_vs_param_{safe_name(m)}.png"))
+    if study.method == "optimize" and history_df is not None and len(history_df):
+        jobs.append(partial(plot_convergence, study, ctx, history_df, out_dir / "convergence.png"))
+        jobs.append(partial(plot_design_map, study, ctx, history_df, out_dir / "design_map.png"))
     if study.method == "grid" and len(study.parameters) == 2:
         jobs.append(partial(plot_passfail_map, study, ctx, cases_df, out_dir / "passfail_map.png"))
         for m in metrics:

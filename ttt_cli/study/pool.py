@@ -22,6 +22,40 @@ HARD_GRACE_S = 2.0          # past the cooperative timeout, before the parent ki
 STARTUP_FAILURES = 3        # workers that die before their first case: then the sweep stops
 
 
+class _NoJobYet:
+    def __repr__(self):
+        return "NO_JOB_YET"
+
+
+NO_JOB_YET = _NoJobYet()     # a job list may answer this: none now, more later (an optimiser's next generation)
+
+
+class JobFeed:
+    """A job list filled by its consumer between results: ``put`` jobs, then read as many results. It
+    answers :data:`NO_JOB_YET` while empty and ends after ``close``."""
+
+    def __init__(self):
+        from collections import deque
+        self.pending = deque()
+        self.closed = False
+
+    def put(self, job) -> None:
+        self.pending.append(job)
+
+    def close(self) -> None:
+        self.closed = True
+
+    def __iter__(self):
+        return self
+
+    def __next__(self):
+        if self.pending:
+            return self.pending.popleft()
+        if self.closed:
+            raise StopIteration
+        return NO_JOB_YET
+
+
 class PoolError(RuntimeError):
     """Workers cannot be started (they die before running anything)."""
 
@@ -119,7 +153,9 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
 
     ``state = init(*init_args)`` once per worker. Yields each task's return value as it finishes, or
     ``failed((tag, args), reason)`` for a case whose worker died or overran ``timeout_s`` +
-    :data:`HARD_GRACE_S`. ``jobs`` is consumed lazily, one case at a time as workers come free.
+    :data:`HARD_GRACE_S`. ``jobs`` is consumed lazily, one case at a time as workers come free; it may
+    answer :data:`NO_JOB_YET` (a :class:`JobFeed`), and then its consumer must only ask for results
+    of jobs it has put.
     """
     jobs = iter(jobs)
     workers: list[_Worker] = []
@@ -133,9 +169,11 @@ def run_pool(jobs: Iterable[tuple], n_workers: int, *, init: Callable, init_args
             return queued.pop()
         if not exhausted:
             try:
-                return next(jobs)
+                job = next(jobs)
             except StopIteration:
                 exhausted = True
+            else:
+                return None if job is NO_JOB_YET else job
         return None
 
     try:

@@ -21,6 +21,7 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
         records = with_metrics(store.records(), study.metrics)   # the current metric list, from the summaries
         settings = (store.get_setting("fingerprint") or {}).get("settings")
         meta = store.get_setting("study") or {}
+        run = store.get_setting("optimizer") or {}      # an optimisation's generations and best case
     finally:
         store.close()
     notes: list[str] = []
@@ -46,6 +47,15 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
             files.append(out_dir / "morris.csv")
         except InputError as exc:
             notes += [f"Morris analysis refused: {p.message}" for p in exc.problems]
+    history = optimum = None
+    if study.method == "optimize":
+        from .optimize import best_record, history_frame
+        history = history_frame(study, records, run)
+        history.to_csv(out_dir / "history.csv", index=False, float_format="%.9g", lineterminator="\n")
+        files.append(out_dir / "history.csv")
+        optimum = optimum_rows(study, history, best_record(study, records, run), run)
+        if not run.get("best_feasible", False):
+            notes.append("optimisation: no design met every constraint; the best shown is the least violation")
     xlsx = out_dir / "summary.xlsx"
     with pd.ExcelWriter(xlsx, engine="openpyxl") as xw:
         study_rows = [("name", study.name), ("source", study.source), ("method", study.method),
@@ -64,12 +74,56 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
                 sheet = pd.concat([sheet, pd.DataFrame({"metric": [""] + [f"note: {n}" for n in notes]})],
                                   ignore_index=True)
             sheet.to_excel(xw, sheet_name="Morris", index=False)
+        if optimum is not None:
+            pd.DataFrame(optimum, columns=["item", "value"]).to_excel(xw, sheet_name="Optimum", index=False)
+            history.to_excel(xw, sheet_name="History", index=False)
         pd.DataFrame([{"case_id": r["case_id"], "warning": w} for r in records for w in (r.get("warnings") or [])],
                      columns=["case_id", "warning"]).to_excel(xw, sheet_name="Warnings", index=False)
     files.append(xlsx)
     try:
         from . import plots
-        files += plots.study_plots(study, cases, sobol, out_dir, morris_df=morris)
+        files += plots.study_plots(study, cases, sobol, out_dir, morris_df=morris, history_df=history)
     except ImportError:
         pass
     return files, notes
+
+
+def optimum_rows(study: Study, history: pd.DataFrame, best: dict | None, run: dict) -> list[tuple[str, object]]:
+    """The Optimum sheet: the problem, the best design and its metrics, and what the optimiser did."""
+    opt = study.optimize
+    rows: list[tuple[str, object]] = [("objective", opt.objective_text),
+                                      ("constraints", "; ".join(c.text for c in opt.constraints) or "none"),
+                                      ("missions flown", len(history)),
+                                      ("generations", f"{run.get('generations', 0)} after the initial population "
+                                                      f"(at most {opt.generations}, {opt.population} designs each)"),
+                                      ("optimiser", f"scipy differential_evolution: {run.get('message', '')}")]
+    if best is None:
+        return rows + [("best design", "none: no case was flown")]
+    row = history[history["case_id"] == best["case_id"]].iloc[0]
+    rows += [("best case", int(best["case_id"])), ("feasible", bool(row["feasible"])),
+             ("objective value", float(row["objective"])), ("constraint violation", float(row["violation"]))]
+    rows += [(f"design: {p.name}", best["overrides"].get(p.name)) for p in study.parameters]
+    rows += [(f"metric: {k}", v) for k, v in (best.get("metrics") or {}).items()]
+    rows += [(f"limit: {k}", "pass" if v else "FAIL") for k, v in (best.get("limits") or {}).items()]
+    return rows
+
+
+def write_best_design(study: Study, out_dir: Path, plugins: tuple[str, ...] = (), unit_system: str = "us"):
+    """Fly an optimisation's best design again and write its full run report (limits, dashboard,
+    time series) into ``out_dir/best``; returns (folder, result) or None when there is no best."""
+    import ttt_cli
+    from ..report import write_run_outputs
+    out_dir = Path(out_dir)
+    store = CaseStore(out_dir / "cases.sqlite", create=False)
+    try:
+        run = store.get_setting("optimizer") or {}
+        best = next((r for r in store.records() if r["case_id"] == run.get("best_case_id")), None)
+    finally:
+        store.close()
+    if best is None or best["status"] != "ok":
+        return None
+    params = ttt_cli.load_params(study.params_path, plugins=plugins).with_overrides(best["overrides"])
+    result = ttt_cli.simulate(params)
+    folder = out_dir / "best"
+    write_run_outputs(result, params, folder, unit_system)
+    return folder, result

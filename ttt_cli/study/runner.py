@@ -22,7 +22,8 @@ from pathlib import Path
 from .. import __version__
 from ..framework.errors import InputError, Problem, SimulationError, shorten
 from ..io.paths import absolute_paths
-from .metrics import case_summary, check_metric_targets
+from .metrics import case_summary, check_metric_targets, with_metrics
+from .pool import NO_JOB_YET
 from .sampling import expected_rows, iter_cases
 from .spec import Study, _shown
 from .store import CaseStore, StudyLock, damaged
@@ -43,6 +44,8 @@ class SweepOutcome:
     lock: object = None          # the output folder's lock, when run_study(keep_lock=True)
     failures: list = field(default_factory=list)
     warned: list = field(default_factory=list)
+    fingerprint_sha: str = ""
+    optimization: object = None  # an optimisation's OptimizationOutcome
 
 
 def case_key(fingerprint_sha: str, case_id: int, overrides: dict) -> str:
@@ -280,6 +283,7 @@ def _open_store(study: Study, base, total: int, out_dir: Path, restart: bool, re
 
     skipped = sum(1 for _k, s in status.values() if s == "ok" or not retry_failed)
     outcome = SweepOutcome(total, skipped, 0, 0, skipped > 0, 0.0, store_path)
+    outcome.fingerprint_sha = fp_sha
     return store, todo(), outcome
 
 
@@ -303,6 +307,9 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
     state: dict = {}
 
     lock = StudyLock(out_dir)
+    if study.method == "optimize":
+        return _run_optimization(study, out_dir, lock, plugins, n_workers, backend, scheduler, restart, retry_failed,
+                                 fail_fast, progress, keep_lock, total, wall0)
 
     def jobs():
         base = prepare(study, plugins)            # InputError here: no folder, nothing stored
@@ -316,10 +323,7 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
         for i, k, ov in todo:
             yield (i, (base, i, k, ov, study.case_timeout_s))
 
-    def failed(job, reason):
-        i, (_base, _i, k, ov, _t) = job
-        return {"key": k, "case_id": i, "overrides": ov, "status": "failed", "error": reason, "warnings": []}
-
+    failed = _failed_record
     done = False
     try:
         if backend == "dask":
@@ -345,6 +349,106 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
         if "store" in state:
             state["store"].close()
         if state.get("locked") and not (keep_lock and done):
+            lock.release()
+
+
+def _failed_record(job, reason) -> dict:
+    """The record of a case whose worker died or overran (the pool's ``failed``)."""
+    i, (_base, _i, k, ov, _t) = job
+    return {"key": k, "case_id": i, "overrides": ov, "status": "failed", "error": reason, "warnings": []}
+
+
+def _run_optimization(study: Study, out_dir: Path, lock: StudyLock, plugins, n_workers: int, backend: str,
+                      scheduler, restart: bool, retry_failed: bool, fail_fast: bool, progress, keep_lock: bool,
+                      total: int, wall0: float) -> SweepOutcome:
+    """An optimisation: the optimiser asks for a generation of designs at a time; each is a case, looked
+    up in the store (a resumed or re-reported run) or flown by the workers and stored as it finishes."""
+    from .optimize import Stop, run_optimizer, variables
+    from .pool import JobFeed, run_pool
+    base = prepare(study, plugins)                 # InputError here: no folder, nothing stored
+    lock.acquire()
+    feed = JobFeed()
+    results = None
+    store = None
+    done = False
+    try:
+        store, _designed, outcome = _open_store(study, base, total, out_dir, restart, retry_failed)
+        outcome.workers = n_workers
+        stored = {r["case_id"]: r for r in store.records()}
+        if progress:
+            progress("start", outcome)
+        counter = [0]
+        reused = [0]
+
+        def evaluate(batch: list[dict]) -> list[dict]:
+            nonlocal results
+            recs: list = [None] * len(batch)
+            waiting: dict[int, int] = {}
+            for j, ov in enumerate(batch):
+                i = counter[0]
+                counter[0] += 1
+                k = case_key(outcome.fingerprint_sha, i, ov)
+                have = stored.get(i)
+                if have is not None and have["key"] != k:
+                    if not retry_failed:
+                        raise damaged(outcome.store_path, f"case {i} was stored for another design than the one "
+                                                          "the optimiser asks for now")
+                    # a retried case changed the optimiser's path: the later stored designs are off it
+                    store.discard_from(i)
+                    for c in [c for c in stored if c >= i]:
+                        del stored[c]
+                    have = None
+                if have is not None and (have["status"] == "ok" or not retry_failed):
+                    recs[j] = have
+                    reused[0] += 1
+                    continue
+                feed.put((i, (base, i, k, ov, study.case_timeout_s)))
+                waiting[i] = j
+            if waiting and results is None:
+                if backend == "dask":
+                    results = _dask_results(feed, scheduler, n_workers, study.case_timeout_s, _failed_record)
+                else:
+                    results = run_pool(feed, n_workers, init=warm_worker, init_args=(plugins,), task=_pool_task,
+                                       failed=_failed_record, timeout_s=study.case_timeout_s)
+            while waiting:
+                rec = next(results)
+                store.put(rec)
+                stored[rec["case_id"]] = rec
+                outcome.ran += 1
+                if rec["status"] != "ok":
+                    outcome.failed += 1
+                if progress:
+                    progress("case", outcome, rec)
+                recs[waiting.pop(rec["case_id"])] = rec
+                if fail_fast and rec["status"] != "ok":
+                    raise Stop(f"--fail-fast: case {rec['case_id']} failed")
+            return with_metrics(recs, study.metrics)
+
+        def on_generation(opt_outcome):
+            store.set_setting("optimizer", opt_outcome.as_dict())
+
+        vars_ = variables(study, base.schema)
+        opt_outcome = run_optimizer(study, evaluate, vars_, on_generation)
+        outcome.optimization = opt_outcome
+        outcome.total = counter[0]
+        outcome.skipped = reused[0]
+        outcome.resumed = reused[0] > 0
+        outcome.wall_s = time.perf_counter() - wall0
+        ids = {e.case_id for e in opt_outcome.evaluations}
+        records = [r for r in store.records() if r["case_id"] in ids]
+        outcome.failures = [r for r in records if r["status"] == "failed"]
+        outcome.failed = len(outcome.failures)
+        outcome.warned = [r for r in records if r.get("warnings")]
+        outcome.lock = lock if keep_lock else None
+        done = True
+        return outcome
+    finally:
+        feed.close()
+        if results is not None:
+            results.close()
+        if store is not None:
+            store.close()
+        if not (keep_lock and done):
             lock.release()
 
 
@@ -394,6 +498,8 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
         inflight: dict = {}
         jobs = itertools.chain([first], jobs)
 
+        exhausted = False
+
         def submit(job):
             fut = client.submit(run_case, *job[1], pure=False, retries=0)
             inflight[fut] = (job, None if timeout_s is None else time.monotonic() + timeout_s + 10.0)
@@ -402,9 +508,11 @@ def _dask_results(jobs, scheduler, n_workers, timeout_s, failed):
             while len(inflight) < width:
                 job = next(jobs, None)
                 if job is None:
+                    exhausted = True
+                if job is None or job is NO_JOB_YET:      # NO_JOB_YET: an optimiser's next generation is not due
                     break
                 submit(job)
-            if not inflight:
+            if not inflight and exhausted:
                 return
             deadlines = [d for _j, d in inflight.values() if d is not None]
             timeout = None if not deadlines else max(0.1, min(deadlines) - time.monotonic())

@@ -1,4 +1,5 @@
-"""Case generation: full-factorial grids, Saltelli/Sobol' samples and Morris trajectories (SALib).
+"""Case generation for designed studies: full-factorial grids, Saltelli/Sobol' samples and Morris
+trajectories (SALib). An optimisation makes its own cases, a generation at a time (:mod:`.optimize`).
 
 A case's identity is its position in the design: Sobol' matrices repeat points, Morris trajectories
 can cross, and users type duplicate grid levels; each of those is a case of its own. A Morris design
@@ -26,6 +27,8 @@ def expected_rows(study: Study) -> int:
         return math.prod(len(p.levels) for p in study.parameters)
     if study.method == "morris":
         return study.morris_kept * (d + 1)
+    if study.method == "optimize":      # at most: duplicates are flown once, and a converged run stops early
+        return study.optimize.max_evaluations
     return study.sobol_n * (2 * d + 2 if study.second_order else d + 2)
 
 
@@ -36,6 +39,8 @@ def iter_cases(study: Study) -> Iterator[dict[str, float]]:
     runner only asks for once the case count has been checked.
     """
     names = [p.name for p in study.parameters]
+    if study.method == "optimize":
+        raise ValueError("an optimisation's cases come from the optimiser, one generation at a time")
     if study.method == "grid":
         for combo in itertools.product(*(p.levels for p in study.parameters)):
             yield dict(zip(names, combo))

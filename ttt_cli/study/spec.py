@@ -43,12 +43,22 @@ MAX_NAME = 100
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.+-]*$")
 
 TOP_KEYS = {"name", "params", "method", "workers", "plugins", "metrics", "parameters", "sobol", "morris",
-            "case_timeout", "description"}
-METHODS = ("grid", "sobol", "morris")
+            "optimize", "case_timeout", "description"}
+METHODS = ("grid", "sobol", "morris", "optimize")
+METHODS_TEXT = "'grid', 'sobol', 'morris' or 'optimize'"
 SOBOL_KEYS = {"n", "second_order", "seed"}
 MORRIS_KEYS = {"trajectories", "levels", "seed", "optimal_trajectories"}
 MORRIS_DEFAULT_TRAJECTORIES = 10
 MORRIS_DEFAULT_LEVELS = 4
+OPTIMIZE_KEYS = {"objective", "sense", "constraints", "population", "generations", "seed", "tolerance"}
+SENSES = ("minimize", "maximize")
+OPTIMIZE_DEFAULT_POPULATION = 16      # members per generation
+OPTIMIZE_DEFAULT_GENERATIONS = 10
+# scipy's relative test (spread of the population's objectives <= tolerance x |their mean|) means little
+# for an objective in degF, so by default every generation is flown: the budget is the user's choice
+OPTIMIZE_DEFAULT_TOLERANCE = 0.0
+ALL_LIMITS = "passed"                 # the constraint "every thermal limit holds"
+_CONSTRAINT_RE = re.compile(r"^\s*(?P<metric>\S.*?)\s*(?P<op>>=|<=)\s*(?P<value>[-+0-9.eE]+)\s*$")
 METRIC_KINDS = ("max", "min", "final", "mean", "time_outside", "margin", "passed")
 
 
@@ -92,9 +102,62 @@ def _shown(path: str) -> str:
 
 @dataclass(frozen=True)
 class ParameterRange:
+    """A study parameter: grid ``levels``, ``bounds`` (Sobol', Morris, optimize; ``integer`` rounds them
+    to whole numbers), or categorical ``choices`` (names: models, fluids, missions; grid and optimize),
+    which are kept in ``levels``."""
+
     name: str
-    levels: tuple[float, ...] = ()
+    levels: tuple = ()
     bounds: tuple[float, float] | None = None
+    integer: bool = False
+    categorical: bool = False
+
+    def settings(self) -> list:
+        out = [self.name, list(self.levels), list(self.bounds or ())]
+        # only when set: stores written before these options keep their fingerprints
+        return out + (["integer"] if self.integer else []) + (["choices"] if self.categorical else [])
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """``metric >= value`` or ``metric <= value`` (the metric's unit); or every limit holds
+    (``metric == "passed"``)."""
+
+    metric: str
+    op: str = ">="
+    value: float = 1.0
+
+    @property
+    def text(self) -> str:
+        return ALL_LIMITS if self.metric == ALL_LIMITS else f"{self.metric} {self.op} {self.value:g}"
+
+
+@dataclass(frozen=True)
+class OptimizeSettings:
+    """The ``[optimize]`` table: minimise (or maximise) a weighted sum of metrics subject to
+    constraints, by differential evolution over ``generations`` of ``population`` missions."""
+
+    objective: tuple[tuple[str, float], ...]       # (metric name, weight)
+    sense: str = "minimize"
+    constraints: tuple[Constraint, ...] = (Constraint(ALL_LIMITS),)
+    population: int = OPTIMIZE_DEFAULT_POPULATION
+    generations: int = OPTIMIZE_DEFAULT_GENERATIONS
+    seed: int = 0
+    tolerance: float = OPTIMIZE_DEFAULT_TOLERANCE
+
+    @property
+    def max_evaluations(self) -> int:
+        return self.population * (self.generations + 1)
+
+    @property
+    def objective_text(self) -> str:
+        terms = [m if w == 1.0 else f"{w:g} x {m}" for m, w in self.objective]
+        return f"{self.sense} " + " + ".join(terms)
+
+    def as_dict(self) -> dict:
+        return {"objective": [[m, w] for m, w in self.objective], "sense": self.sense,
+                "constraints": [c.text for c in self.constraints], "population": self.population,
+                "generations": self.generations, "seed": self.seed, "tolerance": self.tolerance}
 
 
 @dataclass(frozen=True)
@@ -113,6 +176,7 @@ class Study:
     morris_r: int = 0                # Morris: trajectories drawn
     morris_levels: int = 0           # Morris: levels p of the grid each trajectory walks on
     morris_optimal: int = 0          # Morris: trajectories kept of those drawn (0: all of them)
+    optimize: OptimizeSettings | None = None
     source: str = ""
     description: str = ""
     extra: dict = field(default_factory=dict)
@@ -120,12 +184,13 @@ class Study:
     def settings(self) -> dict:
         """What a stored study must agree with before its cases can be reused or analysed."""
         # lists, not tuples: equal to what the store reads back from JSON
-        out = {"method": self.method, "parameters": [[p.name, list(p.levels), list(p.bounds or ())] for p in
-                                                     self.parameters],
+        out = {"method": self.method, "parameters": [p.settings() for p in self.parameters],
                "sobol_n": self.sobol_n, "second_order": self.second_order, "seed": self.seed}
         if self.method == "morris":      # only here: grid and Sobol' stores written before Morris stay valid
             out.update(morris_trajectories=self.morris_r, morris_levels=self.morris_levels,
                        morris_optimal_trajectories=self.morris_optimal)
+        if self.optimize is not None:
+            out["optimize"] = self.optimize.as_dict()
         return out
 
     @property
@@ -184,7 +249,7 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
         name = "study"
     method = doc.get("method", "grid")
     if method not in METHODS:
-        bad("method", f"is {method!r}; expected 'grid', 'sobol' or 'morris'")
+        bad("method", f"is {method!r}; expected {METHODS_TEXT}")
     workers = doc.get("workers", 2)
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
         bad("workers", f"is {workers!r}; expected a whole number >= 1")
@@ -230,8 +295,19 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
     r, levels, optimal, mseed = _morris(doc.get("morris", {}), method, bad)
     if method == "morris":
         seed = mseed
+    opt = _optimize(doc.get("optimize", {}), method, bad)
+    if opt is not None:
+        seed = opt.seed
+        # the metrics the objective and constraints need are reported too
+        have = {m.name for m in metrics}
+        wanted = [m for m, _w in opt.objective] + [c.metric for c in opt.constraints if c.metric != ALL_LIMITS]
+        extra = _metrics([m for m in dict.fromkeys(wanted) if m not in have], bad, key="optimize") if \
+            any(m not in have for m in wanted) else ()
+        metrics = metrics + tuple(extra)
+        if not any(m.kind == "passed" for m in metrics):
+            metrics = metrics + (Metric("passed"),)
     return Study(name.strip(), method, ranges, metrics, params_path, workers, requires, float(timeout), n, second,
-                 seed, r, levels, optimal, source=f, description=str(doc.get("description", ""))), problems
+                 seed, r, levels, optimal, opt, source=f, description=str(doc.get("description", ""))), problems
 
 
 def _whole(v) -> bool:
@@ -299,41 +375,120 @@ def _requirements(raw, base: Path, bad) -> tuple[PluginRequirement, ...]:
     return tuple(out)
 
 
-def _metrics(raw, bad) -> tuple[Metric, ...]:
+def _metrics(raw, bad, key: str = "metrics") -> tuple[Metric, ...]:
+    """Metric names (``kind:target`` or ``passed``); ``key`` names where they were written."""
     if not isinstance(raw, list) or not raw:
-        bad("metrics", "expected a non-empty list like [\"max:lca_supply_temp_degF\", \"passed\"]")
+        bad(key, "expected a non-empty list like [\"max:lca_supply_temp_degF\", \"passed\"]")
         return (Metric("passed"),)
     out = []
     for i, m in enumerate(raw):
+        at = f"{key}[{i}]" if key == "metrics" else key
         if not isinstance(m, str):
-            bad(f"metrics[{i}]", f"is {m!r}; expected text 'kind:target'")
+            bad(at, f"is {m!r}; expected text 'kind:target'")
             continue
         kind, _, target = m.partition(":")
         kind, target = kind.strip(), target.strip()
         if kind not in METRIC_KINDS:
-            bad(f"metrics[{i}]", f"unknown metric kind {kind!r}{suggest(kind, METRIC_KINDS)}; "
-                                 f"kinds: {', '.join(METRIC_KINDS)}")
+            bad(at, f"unknown metric kind {kind!r}{suggest(kind, METRIC_KINDS)}; "
+                    f"kinds: {', '.join(METRIC_KINDS)}")
             continue
         if kind != "passed" and not target:
-            bad(f"metrics[{i}]", f"{kind!r} needs a target, e.g. '{kind}:lca_supply_temp" +
+            bad(at, f"{kind!r} needs a target, e.g. '{kind}:lca_supply_temp" +
                 ("_degF'" if kind in ("max", "min", "final", "mean") else "'"))
             continue
         out.append(Metric(kind, target))
     names = [m.name for m in out]
     for n in {n for n in names if names.count(n) > 1}:
-        bad("metrics", f"{n!r} listed twice")
+        bad(key, f"{n!r} listed twice")
     return tuple(out)
+
+
+def _optimize(opt, method, bad) -> OptimizeSettings | None:
+    """The ``[optimize]`` table (method "optimize" only): objective, sense, constraints and the
+    differential-evolution budget."""
+    if not isinstance(opt, dict):
+        bad("optimize", "expected a table with objective, sense, constraints, population, generations, seed")
+        return None
+    for k in opt:
+        if k not in OPTIMIZE_KEYS:
+            bad(f"optimize.{k}", f"unknown key{suggest(k, OPTIMIZE_KEYS)}; allowed: {', '.join(sorted(OPTIMIZE_KEYS))}")
+    if method != "optimize":
+        if opt:
+            bad("optimize", "only applies with method = 'optimize'")
+        return None
+    raw = opt.get("objective")
+    objective: list[tuple[str, float]] = []
+    if isinstance(raw, str) and raw.strip():
+        objective = [(raw.strip(), 1.0)]
+    elif isinstance(raw, dict) and raw and all(_num(w) and w != 0 for w in raw.values()):
+        objective = [(str(k).strip(), float(w)) for k, w in raw.items()]
+    else:
+        bad("optimize.objective", f"is {clip(raw, 42)}; expected a metric (\"tms_mass_lb\") or a table of metrics "
+                                  "and non-zero weights ({ \"tms_mass_lb\" = 1.0, \"fuel_burned_lb\" = 0.5 }), "
+                                  "in each metric's unit")
+    sense = opt.get("sense", "minimize")
+    if sense not in SENSES:
+        bad("optimize.sense", f"is {sense!r}; expected 'minimize' or 'maximize'")
+        sense = "minimize"
+    constraints = []
+    rawc = opt.get("constraints", [ALL_LIMITS])
+    if not isinstance(rawc, list):
+        bad("optimize.constraints", "expected a list like [\"passed\", \"margin:lca_supply_temp >= 2\"]")
+        rawc = []
+    for i, c in enumerate(rawc):
+        at = f"optimize.constraints[{i}]"
+        if c == ALL_LIMITS:
+            constraints.append(Constraint(ALL_LIMITS))
+            continue
+        m = _CONSTRAINT_RE.match(c) if isinstance(c, str) else None
+        try:
+            value = float(m["value"]) if m else float("nan")
+        except ValueError:
+            value = float("nan")
+        if m is None or not np.isfinite(value):
+            bad(at, f"is {clip(c, 42)}; expected \"passed\" (every limit holds) or \"METRIC >= NUMBER\" / "
+                    "\"METRIC <= NUMBER\", e.g. \"margin:lca_supply_temp >= 2\"")
+            continue
+        constraints.append(Constraint(m["metric"].strip(), m["op"], value))
+    texts = [c.text for c in constraints]
+    for t in {t for t in texts if texts.count(t) > 1}:
+        bad("optimize.constraints", f"{t!r} listed twice")
+    population = opt.get("population", OPTIMIZE_DEFAULT_POPULATION)
+    if not _whole(population) or population < 5:
+        bad("optimize.population", f"is {population!r}; expected a whole number >= 5 (members of each generation; "
+                                   "5 to 10 per design variable is usual)")
+        population = OPTIMIZE_DEFAULT_POPULATION
+    generations = opt.get("generations", OPTIMIZE_DEFAULT_GENERATIONS)
+    if not _whole(generations) or generations < 1:
+        bad("optimize.generations", f"is {generations!r}; expected a whole number >= 1 (each costs `population` "
+                                    "missions at most)")
+        generations = OPTIMIZE_DEFAULT_GENERATIONS
+    seed = opt.get("seed", 0)
+    if not _whole(seed) or seed < 0:
+        bad("optimize.seed", "expected a whole number >= 0")
+        seed = 0
+    tol = opt.get("tolerance", OPTIMIZE_DEFAULT_TOLERANCE)
+    if not _num(tol) or tol < 0:
+        bad("optimize.tolerance", f"is {tol!r}; expected a number >= 0 (0: always fly every generation)")
+        tol = OPTIMIZE_DEFAULT_TOLERANCE
+    return OptimizeSettings(tuple(objective), sense, tuple(constraints), population, generations, seed, float(tol))
+
+
+_ALLOWED = {"grid": {"levels", "start", "stop", "count", "choices"}, "sobol": {"bounds"}, "morris": {"bounds"},
+            "optimize": {"bounds", "integer", "choices"}}
 
 
 def _parameters(raw, method, bad) -> tuple[ParameterRange, ...]:
     if not isinstance(raw, dict) or not raw:
-        bad("parameters", "expected a table of dotted parameter names with levels (grid) or bounds (sobol, morris)")
+        bad("parameters", "expected a table of dotted parameter names with levels or choices (grid), bounds (sobol, "
+                          "morris) or bounds or choices (optimize)")
         return ()
     out = []
     for name, spec in raw.items():
         key = f"parameters.{name}"
         if not isinstance(spec, dict):
-            bad(key, "expected { levels = [...] }, { start, stop, count } or { bounds = [lo, hi] }")
+            bad(key, "expected { levels = [...] }, { start, stop, count }, { bounds = [lo, hi] } or "
+                     "{ choices = [...] }")
             continue
         if spec and all(isinstance(v, dict) for v in spec.values()):
             # TOML reads an unquoted pao.reservoir_mass = {...} as a table "pao" holding "reservoir_mass"
@@ -343,15 +498,33 @@ def _parameters(raw, method, bad) -> tuple[ParameterRange, ...]:
             continue
         if method not in METHODS:
             continue                     # the method is reported; its keys cannot be judged
-        allowed = {"levels", "start", "stop", "count"} if method == "grid" else {"bounds"}
+        allowed = _ALLOWED[method]
         for k in spec:
             if k not in allowed:
-                bad(f"{key}.{k}", f"not allowed with method {method!r}; use {', '.join(sorted(allowed))}")
-        if method == "grid":
+                why = " (categorical choices work in grid and optimize studies)" if k == "choices" else ""
+                bad(f"{key}.{k}", f"not allowed with method {method!r}{why}; use {', '.join(sorted(allowed))}")
+        if "choices" in spec and "choices" in allowed:
+            ch = spec["choices"]
+            if not (isinstance(ch, list) and ch and all(isinstance(c, str) and c.strip() for c in ch)):
+                bad(f"{key}.choices", "expected a non-empty list of names, e.g. [\"ttt.counterflow\", "
+                                      "\"acme.platefin\"]")
+                continue
+            names = [c.strip() for c in ch]
+            for c in {c for c in names if names.count(c) > 1}:
+                bad(f"{key}.choices", f"{c!r} listed twice")
+            if len(names) < 2 and method == "optimize":
+                bad(f"{key}.choices", "an optimisation needs at least two choices to choose from")
+                continue
+            others = set(spec) & {"levels", "start", "bounds", "integer"}
+            if others:
+                bad(key, f"choices cannot be combined with {', '.join(sorted(others))}")
+                continue
+            out.append(ParameterRange(name, tuple(dict.fromkeys(names)), categorical=True))
+        elif method == "grid":
             if "levels" in spec:
                 lv = spec["levels"]
                 if not isinstance(lv, list) or not lv or not all(_num(v) for v in lv):
-                    bad(f"{key}.levels", "expected a non-empty list of numbers")
+                    bad(f"{key}.levels", "expected a non-empty list of numbers (names go in choices = [...])")
                     continue
                 out.append(ParameterRange(name, tuple(float(v) for v in lv)))
             elif {"start", "stop", "count"} <= set(spec):
@@ -361,16 +534,24 @@ def _parameters(raw, method, bad) -> tuple[ParameterRange, ...]:
                     continue
                 out.append(ParameterRange(name, tuple(float(v) for v in np.linspace(a, b, c))))
             else:
-                bad(key, "a grid parameter needs levels = [...] or start, stop and count")
+                bad(key, "a grid parameter needs levels = [...], start, stop and count, or choices = [...]")
         else:
             bnd = spec.get("bounds")
             if not (isinstance(bnd, list) and len(bnd) == 2 and all(_num(v) for v in bnd)):
-                bad(f"{key}.bounds", "expected [lower, upper]")
+                bad(f"{key}.bounds", "expected [lower, upper]" + (" (or choices = [...])" if method == "optimize"
+                                                                  else ""))
                 continue
             if not float(bnd[0]) < float(bnd[1]):
                 bad(f"{key}.bounds", f"lower {bnd[0]} must be below upper {bnd[1]}")
                 continue
-            out.append(ParameterRange(name, bounds=(float(bnd[0]), float(bnd[1]))))
+            integer = spec.get("integer", False)
+            if not isinstance(integer, bool):
+                bad(f"{key}.integer", "expected true or false")
+                integer = False
+            if integer and not all(float(v).is_integer() for v in bnd):
+                bad(f"{key}.bounds", f"are {bnd}; an integer parameter needs whole-number bounds")
+                continue
+            out.append(ParameterRange(name, bounds=(float(bnd[0]), float(bnd[1])), integer=integer))
     return tuple(out)
 
 

@@ -127,6 +127,11 @@ class CaseStore:
                         values)
         self.db.commit()
 
+    def discard_from(self, case_id: int) -> None:
+        """Delete the cases numbered ``case_id`` and above (an optimisation whose path changed)."""
+        self.db.execute("DELETE FROM cases WHERE case_id >= ?", (case_id,))
+        self.db.commit()
+
     def records(self) -> list[dict]:
         """Every stored case, by case_id; a row that does not read back as a case is a damaged store."""
         names = [n for n in _NAMES if n != "finished_at"]
