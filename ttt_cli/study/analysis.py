@@ -160,3 +160,25 @@ def morris_indices(study: Study, records: list[dict],
             row["rank"] = rank
         out += block
     return pd.DataFrame(out, columns=MORRIS_COLUMNS), notes
+
+
+def choice_summary(study: Study, cases: pd.DataFrame) -> pd.DataFrame:
+    """One row per categorical parameter and choice: its cases, how many failed to fly and how many
+    passed every limit, and the min / mean / max of every numeric metric over its cases."""
+    rows = []
+    metrics = [m.name for m in study.metrics if m.name != "passed"]
+    for p in study.parameters:
+        if not p.categorical or p.name not in cases:
+            continue
+        for choice in p.levels:
+            sel = cases[cases[p.name] == choice]
+            ok = sel[sel["status"] == "ok"]
+            flags = [c for c in ok.columns if str(c).startswith("pass:")]
+            passed = int(ok[flags].astype(bool).all(axis=1).sum()) if flags else len(ok)
+            row = {"parameter": p.name, "choice": choice, "cases": len(sel), "failed": len(sel) - len(ok),
+                   "passed_every_limit": passed}
+            for m in metrics:
+                v = pd.to_numeric(ok[m], errors="coerce") if m in ok else pd.Series(dtype=float)
+                row.update({f"{m} min": v.min(), f"{m} mean": v.mean(), f"{m} max": v.max()})
+            rows.append(row)
+    return pd.DataFrame(rows)

@@ -111,7 +111,9 @@ class _Context:
     def param_label(self, name: str) -> str:
         return f"{name} ({_pretty(self.param_unit(name))})"
 
-    def param_short(self, name: str, value: float) -> str:
+    def param_short(self, name: str, value) -> str:
+        if isinstance(value, str):             # a choice: a model, fluid or mission name
+            return value
         u = self.param_unit(name)
         return f"{_num(value)} {_pretty(u)}" if u not in ("-", "?") else _num(value)
 
@@ -463,7 +465,9 @@ def plot_metric_vs_params(study: Study, ctx: _Context, cases: pd.DataFrame, metr
                     dy = spread * (j - (n_lv - 1) / 2) / max(1, (n_lv - 1) / 2)
                     # thinner lines and smaller markers for later levels: coincident lines stay visible
                     f = j / max(1, n_lv - 1)
-                    (ln,) = ax.plot(xv[sel][order], y[sel][order] + dy, "o-", color=colour, lw=3.0 - 1.8 * f,
+                    # choices along x are not a scale: markers, no line between them
+                    (ln,) = ax.plot(xv[sel][order], y[sel][order] + dy, "o" if xticks is not None else "o-",
+                                    color=colour, lw=3.0 - 1.8 * f,
                                     ms=9.0 - 5.0 * f, label=ctx.param_short(other.name, lvl))
                     level_handles.append(ln)
                 ax.legend(handles=level_handles, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False,
@@ -516,7 +520,7 @@ def plot_metric_vs_params(study: Study, ctx: _Context, cases: pd.DataFrame, metr
         for h in lim_handles:
             keep(h)
         _passed_axis(ax, info)
-        ax.set_xlabel(ctx.param_label(pname))
+        ax.set_xlabel(pname + " (choice)" if xticks is not None else ctx.param_label(pname))
         ax.set_ylabel(info.axis_label)
         ax.grid(True, alpha=0.3)
         ax.set_title(f"vs {pname}", fontsize=10)

@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..framework.errors import InputError
-from .analysis import cases_frame, morris_indices, pass_rates, sobol_indices
+from .analysis import cases_frame, choice_summary, morris_indices, pass_rates, sobol_indices
 from .metrics import with_metrics
 from .spec import Study
 from .store import CaseStore
@@ -30,6 +30,10 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
     cases.to_csv(out_dir / "cases.csv", index=False, float_format="%.9g", lineterminator="\n")
     files.append(out_dir / "cases.csv")
     rates = pass_rates(records)
+    by_choice = choice_summary(study, cases) if len(cases) else pd.DataFrame()
+    if len(by_choice):
+        by_choice.to_csv(out_dir / "choices.csv", index=False, float_format="%.9g", lineterminator="\n")
+        files.append(out_dir / "choices.csv")
     sobol = None
     if study.method == "sobol":
         try:
@@ -65,6 +69,8 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
         pd.DataFrame(study_rows, columns=["item", "value"]).to_excel(xw, sheet_name="Study", index=False)
         cases.to_excel(xw, sheet_name="Cases", index=False)
         rates.to_excel(xw, sheet_name="Limits", index=False)
+        if len(by_choice):
+            by_choice.to_excel(xw, sheet_name="Choices", index=False)
         (sobol if sobol is not None else pd.DataFrame({"note": notes if study.method == "sobol" and notes else
                                                        [f"{study.method} study: no Sobol indices"]})
          ).to_excel(xw, sheet_name="Sobol", index=False)

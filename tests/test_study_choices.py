@@ -1,0 +1,48 @@
+"""Categorical study parameters (`choices = [...]`): names of models, fluids or missions in a grid,
+grouped in the reports (the Choices sheet and choices.csv, one position or line per choice in the
+figures)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+
+import pandas as pd
+import pytest
+
+
+@pytest.mark.slow
+def test_grid_over_a_choice_and_a_number(tmp_path, short_workbook):
+    p = tmp_path / "c.toml"
+    p.write_text(textwrap.dedent(f"""
+        name = "cells"
+        params = "{short_workbook}"
+        method = "grid"
+        workers = 2
+        metrics = ["max:lca_supply_temp_degF", "final:fuel_tank_temp_degF", "passed"]
+        [parameters]
+        "hx.pao_fuel.cell" = {{ choices = ["exact", "mixed"] }}
+        "fuel.initial_mass" = {{ levels = [50000, 90000] }}
+    """))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "ttt_cli.cli", "sweep", str(p), "--out", str(out)],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout + r.stderr
+    cases = pd.read_csv(out / "cases.csv")
+    assert sorted(zip(cases["hx.pao_fuel.cell"], cases["fuel.initial_mass"])) == [
+        ("exact", 50000), ("exact", 90000), ("mixed", 50000), ("mixed", 90000)]
+    by = pd.read_csv(out / "choices.csv")
+    assert list(by["choice"]) == ["exact", "mixed"] and (by["cases"] == 2).all() and (by["failed"] == 0).all()
+    for choice, g in cases.groupby("hx.pao_fuel.cell"):
+        row = by[by.choice == choice].iloc[0]
+        assert row["final:fuel_tank_temp_degF max"] == pytest.approx(g["final:fuel_tank_temp_degF"].max())
+        assert row["passed_every_limit"] == int(g["passed"].sum())
+    # more fuel, a cooler tank, whichever exchanger cell model
+    for _choice, g in cases.groupby("hx.pao_fuel.cell"):
+        g = g.sort_values("fuel.initial_mass")
+        assert g["final:fuel_tank_temp_degF"].iloc[1] < g["final:fuel_tank_temp_degF"].iloc[0]
+    import openpyxl
+    assert "Choices" in openpyxl.load_workbook(out / "summary.xlsx").sheetnames
+    for png in ("passfail_map.png", "grid_max_lca_supply_temp_degF.png",
+                "metric_vs_param_final_fuel_tank_temp_degF.png"):
+        assert (out / png).stat().st_size > 20_000, png
