@@ -169,7 +169,7 @@ def test_workbook_sheets_headers_and_numbers(run_dir, default_result):
     summary = {r[0]: r[1] for r in rows("Summary") if r and r[0]}
     assert summary["overall result"] == "FAIL"
     assert summary["mission duration"] == pytest.approx(default_result.timeseries.time_s.iloc[-1] / 60)
-    assert isinstance(summary["fuel used"], float) and summary["fuel used"] > 0
+    assert isinstance(summary["fuel burned"], float) and summary["fuel burned"] > 0
     assert isinstance(summary["wall time"], float)
     assert rows("Limits", 1)[0] == LIMITS_COLUMNS
     assert len(rows("Limits")) == len(default_result.limits) + 1

@@ -57,13 +57,19 @@ HEAT_EXCHANGERS = (
 PUMPS = (
     pump_params("fuel", "engine fuel pump (one per engine, geared to the spool)", drive="spool",
                 pressure_ratio=20.0, why_pr="30 -> 600 psia main fuel pump (regulated line pressure)",
-                inlet_psia=30.0, why_inlet="tank boost pump", efficiency=0.6, why_eta="gear pump 0.5-0.7")
+                inlet_psia=30.0, why_inlet="tank boost pump", efficiency=0.6, why_eta="gear pump 0.5-0.7",
+                specific_power=1.0, why_sp="engineering assumption: an engine-driven gear pump and housing, "
+                "~17 lb for the default's ~17 kW")
     + pump_params("oil", "engine oil pump (geared to the spool)", drive="spool", pressure_ratio=6.0,
                   why_pr="15 -> 90 psia oil supply", inlet_psia=15.0, why_inlet="vented sump", efficiency=0.5,
-                  why_eta="gerotor 0.4-0.6")
+                  why_eta="gerotor 0.4-0.6", specific_power=0.1,
+                  why_sp="engineering assumption: a small pump weighs its housing more than its power, "
+                  "~4 lb for the default's ~0.4 kW")
     + pump_params("pao", "PAO pump (electric, constant speed)", drive="electric", pressure_ratio=4.0,
                   why_pr="20 -> 80 psia loop", inlet_psia=20.0, why_inlet="accumulator", efficiency=0.55,
-                  why_eta="centrifugal 0.5-0.6")
+                  why_eta="centrifugal 0.5-0.6", specific_power=0.2,
+                  why_sp="engineering assumption: pump with its electric motor and controller, ~5 lb for "
+                  "the default's ~0.9 kW")
 )
 
 def _check_limit_row(row: dict) -> list[str]:

@@ -23,6 +23,7 @@ from ..framework.assembly import Architecture, Plan, assemble
 from ..solver.integrate import SolverSettings, integrate, output_grid
 from ..solver.ndf import callbacks_raise, share, unshare
 from .architecture import DEFAULT
+from .mass import tms_mass
 
 _IDS = itertools.count()
 
@@ -278,7 +279,11 @@ class AircraftModel:
         ledger = self._ledger(t_grid, np.asarray(Y, float), dY, S, cap)
         meta = dict(meta or {}, states=[st.name for st in self.state_specs], energy_ledger=ledger,
                     warnings=self._warnings(ts, S) + _ledger_warnings(ledger))
-        return Result(ts, self.channels, meta)
+        rollup = tms_mass(self.params, self.context.fluid, self.architecture)
+        fuel = ts.get("fuel_mass_kg")
+        burned = float(fuel[0] - fuel[-1]) if fuel is not None and fuel.size else float("nan")
+        return Result(ts, self.channels, meta, totals={"tms_mass_kg": rollup.total_kg, "fuel_burned_kg": burned},
+                      tms_mass_breakdown_kg=rollup.breakdown_kg)
 
     def _channels(self, t_grid, S) -> dict:
         data = {"time_s": t_grid}

@@ -8,6 +8,34 @@ import numpy as np
 
 from .channels import Channel
 
+# Mission totals every run carries (SI inside; ``<name>_<unit>`` outside, like the channels):
+# name -> (SI unit, US unit, what it is)
+TOTALS: dict[str, tuple[str, str, str]] = {
+    "tms_mass": ("kg", "lb", "TMS mass (roll-up of exchangers, fluids, pumps and IPP)"),
+    "fuel_burned": ("kg", "lb", "fuel burned (fuel on board at the start minus at the end)"),
+}
+
+
+def total_names() -> dict[str, tuple[str, str]]:
+    """Every outside name of a total (``tms_mass_kg``, ``tms_mass_lb``, ...) -> (SI key, unit)."""
+    out = {}
+    for base, (si, us, _) in TOTALS.items():
+        for unit in (si, us):
+            out[f"{base}_{unit}"] = (f"{base}_{si}", unit)
+    return out
+
+
+def total_in(totals_si: Mapping[str, float], name: str) -> float:
+    """The total ``name`` (e.g. ``tms_mass_lb``) in the unit it carries from SI ``totals_si``; NaN when
+    the record has no such total (a run or case stored before totals existed)."""
+    from . import units
+    si_key, unit = total_names()[name]
+    v = totals_si.get(si_key)
+    if v is None:
+        return float("nan")
+    si_unit = si_key.rsplit("_", 1)[1]
+    return float(units.convert(float(v), si_unit, unit))
+
 
 class Result:
     """What :func:`ttt_cli.simulate` returns.
@@ -22,11 +50,18 @@ class Result:
     """
 
     def __init__(self, timeseries: Mapping[str, Any], channels: tuple[Channel, ...],
-                 metadata: dict[str, Any] | None = None, limits: list | None = None):
+                 metadata: dict[str, Any] | None = None, limits: list | None = None,
+                 totals: Mapping[str, float] | None = None, tms_mass_breakdown_kg: Mapping[str, float] | None = None):
         self.columns: dict[str, np.ndarray] = {str(k): np.asarray(timeseries[k], dtype=float) for k in timeseries}
         self.channels = tuple(channels)
         self.metadata = {} if metadata is None else metadata
         self.limits = [] if limits is None else limits
+        self.totals: dict[str, float] = dict(totals or {})
+        self.tms_mass_breakdown_kg: dict[str, float] = dict(tms_mass_breakdown_kg or {})
+
+    def total(self, name: str) -> float:
+        """A mission total by its outside name (``tms_mass_lb``, ``fuel_burned_kg``), NaN if not recorded."""
+        return total_in(self.totals, name)
 
     def __repr__(self) -> str:
         t = self.columns.get("time_s", np.empty(0))

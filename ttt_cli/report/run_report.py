@@ -144,8 +144,17 @@ def load_run(run_dir) -> tuple[Result, dict]:
     if unknown:
         raise InputError([Problem(f"limit on unknown channel {c!r}", file=str(run_dir / RUN_JSON)) for c in unknown],
                          "cannot rebuild the report")
-    result = Result(ts_si, channels, dict(doc.get("metadata", {})), evaluate_limits(ts_si, by_base, specs))
+    result = Result(ts_si, channels, dict(doc.get("metadata", {})), evaluate_limits(ts_si, by_base, specs),
+                    totals=_float_map(doc.get("totals")), tms_mass_breakdown_kg=_float_map(doc.get("tms_mass_breakdown_kg")))
     return result, doc
+
+
+def _float_map(raw) -> dict[str, float]:
+    """A run.json mapping of numbers (totals, breakdown); absent (a run written before totals) or not a
+    mapping of numbers: empty, so the report simply has no totals."""
+    if not isinstance(raw, dict):
+        return {}
+    return {str(k): float(v) for k, v in raw.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
 
 
 # --- run.json ---------------------------------------------------------------------------------------------
@@ -201,6 +210,9 @@ def write_run_json(result: Result, params_doc: dict, specs: list[LimitSpec], pat
         "limits": [{**_limit_record(r), "windows_s": [list(w) for w in r.windows]} for r in result.limits],
         "parameters_used": params_doc,
     }
+    if result.totals:     # SI, with the TMS mass by item (a failed run has none)
+        doc["totals"] = dict(result.totals)
+        doc["tms_mass_breakdown_kg"] = dict(result.tms_mass_breakdown_kg)
     if error is not None:
         doc["error"] = error
     path = Path(path)
@@ -308,8 +320,8 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
     rows.append(("mission duration", (t[-1] - t[0]) / 60.0, "min"))
     if data.has("fuel_mass"):
         fuel, u = data.values("fuel_mass"), data.unit_label("fuel_mass")
-        rows += [("fuel at start", float(fuel[0]), u), ("fuel at end", float(fuel[-1]), u),
-                 ("fuel used", float(fuel[0] - fuel[-1]), u)]
+        rows += [("fuel at start", float(fuel[0]), u), ("fuel at end", float(fuel[-1]), u)]
+    rows += total_rows(result, unit_system)
     if data.has("thrust"):
         rows.append(("peak thrust (all engines)", float(np.nanmax(data.values("thrust"))), data.unit_label("thrust")))
     if "wall_time_s" in meta:
@@ -332,9 +344,24 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
     return rows
 
 
+def total_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any, str]]:
+    """The mission totals as (quantity, value, unit) in ``unit_system``: fuel burned, the TMS mass and
+    each item of its breakdown (``TMS mass: hx.pao_air.metal``); nothing for a run without totals."""
+    from ..framework import units
+    unit = "lb" if unit_system == "us" else "kg"
+    rows: list[tuple[str, Any, str]] = []
+    if "fuel_burned_kg" in result.totals:
+        rows.append(("fuel burned", result.total(f"fuel_burned_{unit}"), unit))
+    if "tms_mass_kg" in result.totals:
+        rows.append(("TMS mass", result.total(f"tms_mass_{unit}"), unit))
+        rows += [(f"TMS mass: {item}", float(units.convert(kg, "kg", unit)), unit)
+                 for item, kg in result.tms_mass_breakdown_kg.items()]
+    return rows
+
+
 # what the terminal shows of summary_rows, and how (the rest is in summary.xlsx)
 _TERMINAL_SUMMARY = {"mission duration": "{:.1f}", "fuel at start": "{:,.0f}", "fuel at end": "{:,.0f}",
-                     "fuel used": "{:,.0f}", "peak thrust (all engines)": "{:,.0f}", "solver": "{}", "solver steps": "{:d}",
+                     "fuel burned": "{:,.0f}", "TMS mass": "{:,.0f}", "peak thrust (all engines)": "{:,.0f}", "solver": "{}", "solver steps": "{:d}",
                      "solver RHS evaluations": "{:d}", "solver Jacobians": "{:d}", "wall time": "{:.2f}"}
 
 

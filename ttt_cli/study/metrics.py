@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..framework.results import total_in, total_names
 from .spec import Metric
 
 STATS = ("min", "max", "mean", "final")
+# the mission totals a study names bare (tms_mass_lb, tms_mass_kg, fuel_burned_lb, fuel_burned_kg)
+TOTAL_METRICS = tuple(total_names())
 
 
 def case_summary(result) -> dict:
@@ -24,7 +27,9 @@ def case_summary(result) -> dict:
         stats[name] = [float(np.min(v)), float(np.max(v)), float(np.mean(v)), float(v[-1])]
     limits = [{"channel": r.channel, "bound": r.bound, "passed": bool(r.passed), "margin": float(r.margin),
                "time_outside_s": float(r.time_outside_s)} for r in result.limits]
-    return {"stats": stats, "limits": limits, "passed": bool(result.passed)}
+    # the mission totals in SI (tms_mass_kg, fuel_burned_kg); a case stored before they existed has none
+    totals = {k: float(v) for k, v in getattr(result, "totals", {}).items()}
+    return {"stats": stats, "limits": limits, "passed": bool(result.passed), "totals": totals}
 
 
 def _stat_of(summary: dict, target: str, kind: str, channels) -> float:
@@ -49,6 +54,8 @@ def compute_metrics(summary: dict, metrics: tuple[Metric, ...], channels=None) -
     for m in metrics:
         if m.kind == "passed":
             out[m.name] = 1.0 if summary["passed"] else 0.0
+        elif m.kind == "total":        # NaN for a case stored before the totals
+            out[m.name] = total_in(summary.get("totals") or {}, m.target)
         elif m.kind in STATS:
             out[m.name] = _stat_of(summary, m.target, m.kind, channels)
         else:

@@ -56,13 +56,16 @@ METRIC_KINDS = ("max", "min", "final", "mean", "time_outside", "margin", "passed
 class Metric:
     """``kind:target``: max/min/final/mean of a channel (``<base>_<unit>``, in that unit), or
     time_outside (s) / margin (limit's unit, worst bound) of a limit by channel base; ``passed`` is
-    1.0 when every limit held."""
+    1.0 when every limit held; kind ``total`` is a mission total named bare in the study file
+    (``tms_mass_lb``, ``fuel_burned_kg``: its name is the target)."""
 
     kind: str
     target: str = ""
 
     @property
     def name(self) -> str:
+        if self.kind == "total":
+            return self.target
         return self.kind if self.kind == "passed" else f"{self.kind}:{self.target}"
 
 
@@ -308,8 +311,17 @@ def _metrics(raw, bad) -> tuple[Metric, ...]:
         if not isinstance(m, str):
             bad(f"metrics[{i}]", f"is {m!r}; expected text 'kind:target'")
             continue
-        kind, _, target = m.partition(":")
+        kind, colon, target = m.partition(":")
         kind, target = kind.strip(), target.strip()
+        if not colon and kind not in METRIC_KINDS:        # a bare name: a mission total
+            from .metrics import TOTAL_METRICS
+            if kind in TOTAL_METRICS:
+                out.append(Metric("total", kind))
+            else:
+                bad(f"metrics[{i}]", f"unknown metric {kind!r}{suggest(kind, TOTAL_METRICS + METRIC_KINDS)}; "
+                                     f"a metric is 'kind:target' (kinds: {', '.join(METRIC_KINDS)}) or a mission "
+                                     f"total: {', '.join(TOTAL_METRICS)}")
+            continue
         if kind not in METRIC_KINDS:
             bad(f"metrics[{i}]", f"unknown metric kind {kind!r}{suggest(kind, METRIC_KINDS)}; "
                                  f"kinds: {', '.join(METRIC_KINDS)}")

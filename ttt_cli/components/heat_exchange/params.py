@@ -6,7 +6,7 @@ from ...framework.schema import ParamSpec
 P = ParamSpec
 
 HX_FIELDS = ("model", "fluid_a", "fluid_b", "n_nodes", "cell", "frontal_area", "length", "diameter_a", "diameter_b",
-             "porosity_a", "porosity_b", "wall_mass", "wall_cp")
+             "porosity_a", "porosity_b", "wall_mass", "wall_cp", "metal_density", "header_fraction")
 
 # Rows of earlier versions and what replaced them (a workbook that still has one is told so).
 RETIRED_HX_FIELDS = {
@@ -50,4 +50,11 @@ def hx_params(name: str, title: str, fluid_a: str, fluid_b: str, *, frontal_ft2:
           "(Incropera et al. 6th ed., Table A.1), plus headers", 0.01, 10000.0),
         P(f"{pre}.wall_cp", 0.215, "BTU/(lb*degF)", f"{title}: wall material specific heat",
           "aluminium: ~900 J/(kg K) = 0.215 BTU/(lb F) (Incropera et al. 6th ed. 2007, Table A.1)", 0.01, 2.0),
+        # mass roll-up only (README "TMS mass"): the thermal model reads wall_mass
+        P(f"{pre}.metal_density", 168.6, "lb/ft^3", f"{title}: core metal density (TMS mass: the core's solid "
+          "fraction x volume x this)", "aluminium ~2700 kg/m^3 = 168.6 lb/ft^3 (Incropera et al. 6th ed. 2007, "
+          "Table A.1: pure 2702, 2024-T6 2770)", 10.0, 1000.0),
+        P(f"{pre}.header_fraction", 0.15, "-", f"{title}: headers, side and closure bars as a fraction of the "
+          "core's metal (TMS mass)", "engineering assumption: the default wall masses carry 16-19 % over their "
+          "cores' metal (the small PAO/fuel core 85 %)", 0.0, 5.0),
     )

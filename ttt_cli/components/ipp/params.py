@@ -44,6 +44,10 @@ IPP = (
       "pressurised loop raises capacity per unit size", 5.0, 500.0),
     P("ipp.fan_hx_flow_fraction", 0.4, "-", "fraction of one engine's fan bypass flow through the loop/fan exchanger",
       "fan-duct heat exchanger frontal area", 0.0, 1.0),
+    P("ipp.specific_power", 2.0, "kW/lb", "IPP package mass: rated power per lb (TMS mass; the rating is the "
+      "loop compressor's power at the peak-efficiency point of its design-speed line at the charge pressure)",
+      "engineering assumption: turbomachinery on one shaft with casings, valve, plenums and ducts; the order of "
+      "small gas turbines and air-cycle machines, ~260 lb for the default's ~525 kW compressor", 0.01, 100.0),
 )
 
 CABIN = (

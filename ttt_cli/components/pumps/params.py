@@ -11,8 +11,9 @@ P = ParamSpec
 
 
 def pump_params(name: str, title: str, *, drive: str, pressure_ratio: float, why_pr: str, inlet_psia: float,
-                why_inlet: str, efficiency: float, why_eta: str) -> tuple[ParamSpec, ...]:
-    """The rows of one pump: model, map, drive (geared to the spool or a fixed electric speed), duty."""
+                why_inlet: str, efficiency: float, why_eta: str, specific_power: float, why_sp: str) -> tuple[ParamSpec, ...]:
+    """The rows of one pump: model, map, drive (geared to the spool or a fixed electric speed), duty, and
+    the power-to-mass figure of its TMS mass."""
     pre = f"pump.{name}"
     rows = [
         P(f"{pre}.model", "ttt.map", "", f"{title}: pump model", "built-in map pump (paper III.C)", kind="choice"),
@@ -28,6 +29,9 @@ def pump_params(name: str, title: str, *, drive: str, pressure_ratio: float, why
         P(f"{pre}.pressure_ratio", pressure_ratio, "-", f"{title}: pressure ratio", why_pr, 1.0, 200.0),
         P(f"{pre}.inlet_pressure", inlet_psia, "psia", f"{title}: inlet pressure", why_inlet, 1.0, 500.0),
         P(f"{pre}.efficiency", efficiency, "-", f"{title}: efficiency", why_eta, 0.05, 1.0),
+        P(f"{pre}.specific_power", specific_power, "kW/lb", f"{title}: rated shaft power per lb of pump and "
+          "drive (TMS mass: the map's flow at the drive speed and pressure ratio, at 15 degC, sets the rating)",
+          why_sp, 0.001, 100.0),
     ]
     return tuple(rows)
 
