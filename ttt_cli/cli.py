@@ -268,6 +268,8 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
       case_timeout = 600                    # s of wall time per case
       plugins = ["acme"]                    # plugins it needs: checked, never loaded
       metrics = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp", "passed"]
+                                            # and mission totals: tms_mass_lb, tms_mass_kg,
+                                            # fuel_burned_lb, fuel_burned_kg
       [parameters]                          # dotted names, values in the template's units
       "hx.pao_air.wall_mass" = { levels = [100, 200, 400] }
       "ipp.valve_area" = { bounds = [2.5, 5.0] }          # sobol, morris
