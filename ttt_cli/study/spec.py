@@ -396,7 +396,7 @@ def _metrics(raw, bad, key: str = "metrics") -> tuple[Metric, ...]:
             if kind in TOTAL_METRICS:
                 out.append(Metric("total", kind))
             else:
-                bad(f"metrics[{i}]", f"unknown metric {kind!r}{suggest(kind, TOTAL_METRICS + METRIC_KINDS)}; "
+                bad(at, f"unknown metric {kind!r}{suggest(kind, TOTAL_METRICS + METRIC_KINDS)}; "
                                      f"a metric is 'kind:target' (kinds: {', '.join(METRIC_KINDS)}) or a mission "
                                      f"total: {', '.join(TOTAL_METRICS)}")
             continue
