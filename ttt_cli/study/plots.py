@@ -15,6 +15,9 @@
 - ``convergence.png`` and ``design_map.png`` (optimisations): the objective and the constraint
   violation of every design in the order flown, with the best so far; and the designs flown in the
   plane of each pair of design variables (feasible ones coloured by objective, the best starred).
+- ``pareto.png`` (a study with a ``[pareto]`` table): every case faint (passed / broke a limit), the
+  non-dominated cases highlighted and joined by the front's staircase, an arrow to the better corner;
+  one panel per pair of objectives when there are three or more.
 
 Metric names are sanitised for file names (``max:lca_supply_temp_degF`` → ``max_lca_supply_temp_degF``).
 Parameters are labelled in their template units (from the schema), metrics in the unit their name
@@ -26,6 +29,7 @@ from __future__ import annotations
 
 import math
 import re
+from itertools import combinations
 from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
@@ -692,6 +696,127 @@ def plot_grid_metric(study: Study, ctx: _Context, cases: pd.DataFrame, metric: s
     return _save(fig, path)
 
 
+# --- Pareto front -------------------------------------------------------------------------------------------------
+
+PARETO_LABELLED = 15        # front points named by case id when the front is at most this long
+
+
+def _staircase(x: np.ndarray, y: np.ndarray, sx: float, sy: float) -> tuple[np.ndarray, np.ndarray]:
+    """The boundary of the region a 2-D front dominates, through its points: in "lower is better" space
+    (u = sx x, v = sy y) the points sorted by u have v falling, and each step goes across then down."""
+    u, v = sx * np.asarray(x, float), sy * np.asarray(y, float)
+    order = np.lexsort((v, u))
+    u, v = u[order], v[order]
+    pu, pv = [u[0]], [v[0]]
+    for k in range(1, len(u)):
+        pu += [u[k], u[k]]
+        pv += [pv[-1], v[k]]
+    return sx * np.array(pu), sy * np.array(pv)
+
+
+def _better_arrow(ax, sx: float, sy: float) -> None:
+    """A short arrow into the corner where both objectives of the panel are better (the axes keep a
+    margin, so the corner is clear of the points)."""
+    cx, cy = (0.015 if sx > 0 else 0.985), (0.02 if sy > 0 else 0.98)
+    tx, ty = cx + (0.085 if sx > 0 else -0.085), cy + (0.085 if sy > 0 else -0.085)
+    ax.annotate("", xy=(cx, cy), xytext=(tx, ty), xycoords="axes fraction", textcoords="axes fraction",
+                zorder=6, arrowprops=dict(arrowstyle="-|>", color="0.3", lw=2.0, shrinkA=0, shrinkB=0))
+    ax.text(tx + (0.01 if sx > 0 else -0.01), ty + (0.01 if sy > 0 else -0.01), "better", transform=ax.transAxes,
+            ha="left" if sx > 0 else "right", va="bottom" if sy > 0 else "top", fontsize=9, fontweight="bold",
+            color="0.3", zorder=6)
+
+
+def _limit_in_view(ax, v: float, axis: str, text: str) -> str:
+    """Draw a limit as a dashed line when it falls inside the data's range (padded); one far outside
+    would squeeze the front into a corner, so it is only named."""
+    lo, hi = ax.get_xlim() if axis == "x" else ax.get_ylim()
+    pad = 0.25 * (hi - lo)
+    if lo - pad <= v <= hi + pad:
+        (ax.axvline if axis == "x" else ax.axhline)(v, color=C_LIMIT, ls="--", lw=1.3, zorder=1)
+        return text
+    return f"{text} (off the axis: every case is {'below' if v > hi else 'above'} it)"
+
+
+def plot_pareto(study: Study, ctx: _Context, cases: pd.DataFrame, pareto: dict, path: Path) -> Path:
+    """The front of a study's ``[pareto]`` objectives: all cases faint (green passed every limit, red
+    x broke one), the non-dominated cases large with a black edge, joined by the front's staircase;
+    limits as dashed lines, the better corner marked. With three or more objectives, one panel per pair:
+    the markers are the front of all objectives, the staircase the front of that pair alone."""
+    from .pareto import non_dominated
+    spec = study.pareto
+    objs = list(spec.objectives)
+    pairs = list(combinations(range(len(objs)), 2))
+    ncols, nrows = _panel_grid(len(pairs))
+    fig = _new_figure(figsize=(6.4 * ncols if len(pairs) > 1 else 10.5, 5.6 * nrows if len(pairs) > 1 else 7.2))
+    eligible, front, passed = pareto["eligible"], pareto["front"], pareto["passed"]
+    ok = _ok(cases)
+    vals = [_values(cases, o.metric.name) for o in objs]
+    signs = [1.0 if o.sense == "min" else -1.0 for o in objs]
+    infos = [ctx.metric(o.metric.name) for o in objs]
+    done_pass = ok & passed
+    done_fail = ok & ~passed
+    handles: dict[str, object] = {}
+
+    def keep(h):
+        handles.setdefault(h.get_label(), h)
+
+    for n, (i, j) in enumerate(pairs):
+        ax = fig.add_subplot(nrows, ncols, n + 1)
+        x, y = vals[i], vals[j]
+        for sel, style, label in ((done_pass & ~front, dict(marker="o", color=C_PASS, alpha=0.3, s=20,
+                                                              edgecolors="none"), "case: every limit held"),
+                                  (done_fail & ~front, dict(marker="x", color=C_FAIL, alpha=0.4, s=22,
+                                                              linewidths=1.0), "case: a limit broken")):
+            sel = sel & np.isfinite(x) & np.isfinite(y)
+            ax.scatter(x[sel], y[sel], zorder=2, **style)
+            keep(Line2D([], [], ls="none", marker=style["marker"], color=style["color"], alpha=min(1.0, 2 * style["alpha"]),
+                        label=f"{label} ({int((done_pass if style['marker'] == 'o' else done_fail).sum())})"))
+        # the staircase: the whole front with two objectives, the pair's own front with more
+        fr2 = front if len(objs) == 2 else non_dominated(
+            np.where(eligible[:, None], np.column_stack([signs[i] * x, signs[j] * y]), np.nan))
+        if fr2.any():
+            sx_, sy_ = _staircase(x[fr2], y[fr2], signs[i], signs[j])
+            label = "Pareto front" if len(objs) == 2 else "front of this pair alone"
+            (ln,) = ax.plot(sx_, sy_, "-", color="black", lw=1.6, zorder=3, label=label)
+            keep(ln)
+        for sel, colour, label in ((front & passed, C_PASS, "on the front, every limit held"),
+                                   (front & ~passed, C_FAIL, "on the front, a limit broken")):
+            if sel.any():
+                ax.scatter(x[sel], y[sel], s=70, color=colour, edgecolors="black", linewidths=1.3, zorder=4)
+            keep(Line2D([], [], ls="none", marker="o", ms=9, color=colour, mec="black", mew=1.3,
+                        label=f"{label} ({int(sel.sum())})" + ("" if len(objs) == 2 else
+                                                                 f", of all {len(objs)} objectives")))
+        if front.sum() <= PARETO_LABELLED:
+            for r in np.flatnonzero(front):
+                ax.annotate(f"#{cases['case_id'].iloc[r]}", (x[r], y[r]), xytext=(6, 5), textcoords="offset points",
+                            fontsize=8, color="0.2", zorder=5)
+        ax.margins(0.12)             # room for the "better" arrow in its corner
+        for k, axis in ((i, "x"), (j, "y")):
+            for v, text in infos[k].limits:
+                shown = _limit_in_view(ax, v, axis, text)
+                keep(Line2D([], [], color=C_LIMIT, ls="--", lw=1.3, label=f"{objs[k].metric.name}: {shown}"))
+        if not (np.isfinite(x) & np.isfinite(y)).any():
+            ax.text(0.5, 0.5, "no case with both values", transform=ax.transAxes, ha="center", va="center",
+                    color="0.3", fontsize=11, bbox=dict(facecolor="white", edgecolor="0.6"), zorder=5)
+        _better_arrow(ax, signs[i], signs[j])
+        better = {1.0: "lower is better", -1.0: "higher is better"}
+        ax.set_xlabel(f"{infos[i].axis_label}: {better[signs[i]]}")
+        ax.set_ylabel(f"{infos[j].axis_label}: {better[signs[j]]}")
+        ax.grid(True, alpha=0.3)
+        if len(pairs) > 1:
+            ax.set_title(f"{objs[i].metric.name} vs {objs[j].metric.name}", fontsize=10)
+    fig.legend(handles=list(handles.values()), loc="outside lower center", ncol=min(len(handles), 3),
+               frameon=False, fontsize=9)
+    n_fail_run = int((~ok).sum())
+    rule = "only cases that held every limit may be on it" if spec.passing_only else \
+        "any finished case may be on it"
+    fig.suptitle(f"{study.name}: Pareto front — {int(front.sum())} of {len(cases)} cases non-dominated "
+                 f"({int((front & passed).sum())} held every limit)"
+                 + (f"; {n_fail_run} run(s) failed, not shown" if n_fail_run else "")
+                 + f"\n{len(objs)} objectives; {rule}", fontsize=12, fontweight="bold")
+    return _save(fig, path)
+
+
 # --- entry point ------------------------------------------------------------------------------------------------
 
 def _screened(study: Study, morris_df: pd.DataFrame | None, metric: str) -> Study:
@@ -847,7 +972,8 @@ def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, path: Pa
 
 def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | None, out_dir,
                 processes: int = 2, morris_df: pd.DataFrame | None = None,
-                history_df: pd.DataFrame | None = None) -> list[Path]:
+                history_df: pd.DataFrame | None = None,
+                pareto: dict | None = None) -> list[Path]:
     """Every study figure into ``out_dir``, drawn by ``processes`` processes (see
     :func:`~ttt_cli.report.figure_workers.draw_forked`); returns the paths written (none for an empty
     study)."""
@@ -876,5 +1002,7 @@ def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | N
         for m in metrics:
             if m != "passed":        # the pass/fail map shows it
                 jobs.append(partial(plot_grid_metric, study, ctx, cases_df, m, out_dir / f"grid_{safe_name(m)}.png"))
+    if study.pareto is not None and pareto is not None:
+        jobs.append(partial(plot_pareto, study, ctx, cases_df, pareto, out_dir / "pareto.png"))
     # the sweep's workers are gone by now: both cores draw (~0.3-0.5 s a figure)
     return draw_forked(jobs, processes)

@@ -30,6 +30,12 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
     cases.to_csv(out_dir / "cases.csv", index=False, float_format="%.9g", lineterminator="\n")
     files.append(out_dir / "cases.csv")
     rates = pass_rates(records)
+    pareto = None
+    if study.pareto is not None:
+        from .pareto import pareto_outputs
+        pareto = pareto_outputs(study, cases, records, out_dir)
+        files += pareto["files"]
+        notes += pareto["notes"]
     sobol = None
     if study.method == "sobol":
         try:
@@ -77,12 +83,15 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
         if optimum is not None:
             pd.DataFrame(optimum, columns=["item", "value"]).to_excel(xw, sheet_name="Optimum", index=False)
             history.to_excel(xw, sheet_name="History", index=False)
+        if pareto is not None:
+            pareto["sheet"].to_excel(xw, sheet_name="Pareto", index=False)
         pd.DataFrame([{"case_id": r["case_id"], "warning": w} for r in records for w in (r.get("warnings") or [])],
                      columns=["case_id", "warning"]).to_excel(xw, sheet_name="Warnings", index=False)
     files.append(xlsx)
     try:
         from . import plots
-        files += plots.study_plots(study, cases, sobol, out_dir, morris_df=morris, history_df=history)
+        files += plots.study_plots(study, cases, sobol, out_dir, morris_df=morris, history_df=history,
+                                   pareto=pareto)
     except ImportError:
         pass
     return files, notes

@@ -24,6 +24,11 @@ trajectories = 10
 levels = 4          # p: each parameter takes p equally spaced values over its bounds (even)
 seed = 1
 # optimal_trajectories = 10   # then draw `trajectories` candidates (e.g. 100) and keep the 10 most spread
+
+[pareto]            # any method: the non-dominated cases (pareto.csv, a Pareto sheet, pareto.png)
+minimize = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp"]   # metric syntax as in `metrics`;
+maximize = ["min:fuel_mass_lb"]     # at least two objectives in all; one not in `metrics` is added to them
+passing_only = false                # true: only cases that held every limit may be on the front
 ```
 """
 from __future__ import annotations
@@ -43,7 +48,7 @@ MAX_NAME = 100
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.+-]*$")
 
 TOP_KEYS = {"name", "params", "method", "workers", "plugins", "metrics", "parameters", "sobol", "morris",
-            "optimize", "case_timeout", "description"}
+            "optimize", "case_timeout", "description", "pareto"}
 METHODS = ("grid", "sobol", "morris", "optimize")
 METHODS_TEXT = "'grid', 'sobol', 'morris' or 'optimize'"
 SOBOL_KEYS = {"n", "second_order", "seed"}
@@ -60,6 +65,7 @@ OPTIMIZE_DEFAULT_TOLERANCE = 0.0
 ALL_LIMITS = "passed"                 # the constraint "every thermal limit holds"
 _CONSTRAINT_RE = re.compile(r"^\s*(?P<metric>\S.*?)\s*(?P<op>>=|<=)\s*(?P<value>[-+0-9.eE]+)\s*$")
 METRIC_KINDS = ("max", "min", "final", "mean", "time_outside", "margin", "passed")
+PARETO_KEYS = {"minimize", "maximize", "passing_only"}
 
 
 @dataclass(frozen=True)
@@ -74,6 +80,24 @@ class Metric:
     @property
     def name(self) -> str:
         return self.kind if self.kind == "passed" else f"{self.kind}:{self.target}"
+
+
+@dataclass(frozen=True)
+class Objective:
+    """One objective of a Pareto front: a metric and whether lower (``"min"``) or higher (``"max"``) is better."""
+
+    metric: Metric
+    sense: str                       # "min" or "max"
+
+
+@dataclass(frozen=True)
+class ParetoSpec:
+    """The ``[pareto]`` table: two or more objectives; with ``passing_only`` a case that broke a limit is
+    never on the front. Not part of :meth:`Study.settings`: it chooses among stored cases, so changing it
+    re-reports a study without rerunning any."""
+
+    objectives: tuple[Objective, ...]
+    passing_only: bool = False
 
 
 @dataclass(frozen=True)
@@ -180,6 +204,7 @@ class Study:
     source: str = ""
     description: str = ""
     extra: dict = field(default_factory=dict)
+    pareto: ParetoSpec | None = None
 
     def settings(self) -> dict:
         """What a stored study must agree with before its cases can be reused or analysed."""
@@ -268,6 +293,7 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
         bad("case_timeout", f"is {timeout!r}; expected seconds > 0 (default {DEFAULT_CASE_TIMEOUT_S:g})")
         timeout = DEFAULT_CASE_TIMEOUT_S
     metrics = _metrics(doc.get("metrics", ["passed"]), bad)
+    pareto, metrics = _pareto(doc.get("pareto"), metrics, bad)
     ranges = _parameters(doc.get("parameters"), method, bad)
     sob = doc.get("sobol", {})
     n, second, seed = 0, False, 0
@@ -307,7 +333,8 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
         if not any(m.kind == "passed" for m in metrics):
             metrics = metrics + (Metric("passed"),)
     return Study(name.strip(), method, ranges, metrics, params_path, workers, requires, float(timeout), n, second,
-                 seed, r, levels, optimal, opt, source=f, description=str(doc.get("description", ""))), problems
+                 seed, r, levels, optimal, opt, source=f, description=str(doc.get("description", "")),
+                 pareto=pareto), problems
 
 
 def _whole(v) -> bool:
@@ -476,6 +503,60 @@ def _optimize(opt, method, bad) -> OptimizeSettings | None:
 
 _ALLOWED = {"grid": {"levels", "start", "stop", "count", "choices"}, "sobol": {"bounds"}, "morris": {"bounds"},
             "optimize": {"bounds", "integer", "choices"}}
+
+
+def _pareto(raw, metrics: tuple[Metric, ...], bad) -> tuple[ParetoSpec | None, tuple[Metric, ...]]:
+    """The ``[pareto]`` table and the study's metrics with its objectives added (those not listed)."""
+    if raw is None:
+        return None, metrics
+    if not isinstance(raw, dict):
+        bad("pareto", "expected a table with minimize = [...] and/or maximize = [...] (metric names) and "
+                      "optionally passing_only = true")
+        return None, metrics
+    for k in raw:
+        if k not in PARETO_KEYS:
+            bad(f"pareto.{k}", f"unknown key{suggest(k, PARETO_KEYS)}; allowed: {', '.join(sorted(PARETO_KEYS))}")
+    objectives: list[Objective] = []
+    where: dict[str, str] = {}          # metric name -> the key that first listed it
+    fine = True
+    for sense, key in (("min", "minimize"), ("max", "maximize")):
+        items = raw.get(key, [])
+        if not isinstance(items, list):
+            bad(f"pareto.{key}", f"is {clip(items, 42)}; expected a list of metric names like "
+                                 "[\"max:lca_supply_temp_degF\", \"margin:lca_supply_temp\"]")
+            fine = False
+            continue
+        for i, item in enumerate(items):
+            k = f"pareto.{key}[{i}]"
+            if not isinstance(item, str):   # the metric's own message, under this key
+                bad(k, f"is {clip(item, 42)}; expected text 'kind:target', e.g. 'max:lca_supply_temp_degF'")
+                fine = False
+                continue
+            one = _metrics([item], lambda _key, msg, k=k: bad(k, msg))
+            if len(one) != 1:
+                fine = False
+                continue
+            m = one[0]
+            if m.name in where:
+                bad(k, f"{m.name!r} is already listed in {where[m.name]}" +
+                    ("" if where[m.name].startswith(f"pareto.{key}[") else
+                     ": an objective is either minimized or maximized"))
+                fine = False
+                continue
+            where[m.name] = k
+            objectives.append(Objective(m, sense))
+    passing_only = raw.get("passing_only", False)
+    if not isinstance(passing_only, bool):
+        bad("pareto.passing_only", f"is {clip(passing_only, 42)}; expected true or false")
+        passing_only = False
+    if fine and len(objectives) < 2:
+        bad("pareto", f"has {len(objectives)} objective(s); a front needs at least two metrics in minimize and "
+                      "maximize together")
+    if len(objectives) < 2:
+        return None, metrics
+    names = {m.name for m in metrics}
+    added = tuple(o.metric for o in objectives if o.metric.name not in names)
+    return ParetoSpec(tuple(objectives), passing_only), metrics + added
 
 
 def _parameters(raw, method, bad) -> tuple[ParameterRange, ...]:
