@@ -279,6 +279,10 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
       trajectories = 10
       levels = 4                            # even
       seed = 1
+      [pareto]                              # any method: pareto.csv, a Pareto sheet, pareto.png
+      minimize = ["max:lca_supply_temp_degF", "final:fuel_tank_temp_degF"]
+      maximize = ["min:fuel_mass_lb"]       # two or more objectives in all
+      passing_only = false                  # true: a case that broke a limit is never on the front
 
     Plugin code runs only from --plugin paths and installed packages: a study file may say which
     plugins it needs, and the sweep stops with a message when one is not loaded."""

@@ -1000,6 +1000,49 @@ def _(tmp):
     return study(tmp, ONE_CASE.replace('["passed"]', '["max"]'))
 
 
+@case("st-pareto-all-bad", "a [pareto] table with an unknown metric kind, a metric in both lists, a number, "
+      "a misspelt key and passing_only = 'yes'", 2, "s.toml", "5 problems", "pareto.minimize[0]",
+      "unknown metric kind 'maximum'", "pareto.maximize[0]", "already listed in pareto.minimize[1]",
+      "pareto.maximize[1]", "is 7", "pareto.minimise", "did you mean 'minimize'", "pareto.passing_only",
+      "true or false")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["maximum:lca_supply_temp_degF", "max:lca_supply_temp_degF"]
+        maximize = ["max:lca_supply_temp_degF", 7]
+        minimise = []
+        passing_only = "yes"
+    """)
+
+
+@case("st-pareto-one-objective", "a [pareto] table with one objective", 2, "s.toml", "pareto",
+      "has 1 objective(s)", "at least two")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["max:lca_supply_temp_degF"]
+    """)
+
+
+@case("st-pareto-not-a-list", "pareto minimize = 'max:lca_supply_temp_degF' (text, not a list)", 2, "s.toml",
+      "pareto.minimize", "expected a list of metric names")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = "max:lca_supply_temp_degF"
+        maximize = ["margin:lca_supply_temp"]
+    """)
+
+
+@case("st-pareto-unknown-channel", "a Pareto objective on a channel that does not exist", 2, "s.toml",
+      "max:lca_supply_temp_degX", "unknown channel", "did you mean")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["max:lca_supply_temp_degX", "final:fuel_tank_temp_degF"]
+    """)
+
+
 @case("st-timeout-0", "case_timeout = 0", 2, "s.toml", "case_timeout", "is 0", "seconds > 0")
 def _(tmp):
     return study(tmp, "case_timeout = 0\n" + textwrap.dedent(ONE_CASE))
