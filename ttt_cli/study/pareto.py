@@ -230,8 +230,8 @@ def pareto_outputs(study, cases: pd.DataFrame, records: list[dict], out_dir) -> 
     what.append(f"{len(table)} of {len(cases)} cases on the front ({n_pass} passed every limit); "
                 f"{int(eligible.sum())} eligible" + (" (passing_only: only cases that held every limit)"
                                                     if spec.passing_only else ""))
-    what.append("a case is on the front when no eligible case is as good in every objective and better in one; "
-                "cases with identical objectives are all kept")
+    what.append("a case is on the front when no eligible case is at least as good in every objective and better "
+                "in one; cases with identical objectives are all kept")
     sheet = pd.concat([table, pd.DataFrame({"case_id": [""] + [f"note: {n}" for n in what + notes]})],
                       ignore_index=True)
     return {"table": table, "sheet": sheet, "eligible": eligible, "front": front, "passed": passed,

@@ -763,9 +763,9 @@ def plot_pareto(study: Study, ctx: _Context, cases: pd.DataFrame, pareto: dict, 
     for n, (i, j) in enumerate(pairs):
         ax = fig.add_subplot(nrows, ncols, n + 1)
         x, y = vals[i], vals[j]
-        for sel, style, label in ((done_pass & ~front, dict(marker="o", color=C_PASS, alpha=0.3, s=20,
+        for sel, style, label in ((done_pass & ~front, dict(marker="o", color=C_PASS, alpha=0.4, s=20,
                                                               edgecolors="none"), "case: every limit held"),
-                                  (done_fail & ~front, dict(marker="x", color=C_FAIL, alpha=0.4, s=22,
+                                  (done_fail & ~front, dict(marker="x", color=C_FAIL, alpha=0.5, s=22,
                                                               linewidths=1.0), "case: a limit broken")):
             sel = sel & np.isfinite(x) & np.isfinite(y)
             ax.scatter(x[sel], y[sel], zorder=2, **style)
