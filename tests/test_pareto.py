@@ -278,3 +278,21 @@ def test_sweep_writes_the_front_of_cases_csv_and_rereports_without_rerunning(tmp
     want = expected_front(cases, {"max:lca_supply_temp_degF": "min", "final:fuel_tank_temp_degF": "max",
                                   "min:fuel_mass_lb": "max"})
     assert list(front.case_id) == want and "min:fuel_mass_lb" in front
+
+
+def test_an_optimisation_and_a_categorical_grid_get_a_front_too(tmp_path):
+    """The front is chosen from cases, whatever made them: an optimisation's designs (its history) and
+    categorical parameters (the choice's name in the table)."""
+    pareto = {"minimize": ["max:lca_supply_temp_degF"], "maximize": ["min:fuel_mass_lb"]}
+    opt = parse_study({"name": "o", "method": "optimize", "metrics": ["passed"],
+                       "parameters": {"ipp.valve_area": {"bounds": [2.0, 7.0]}},
+                       "optimize": {"objective": "max:lca_supply_temp_degF"}, "pareto": pareto})
+    assert opt.optimize is not None and len(opt.pareto.objectives) == 2
+    assert "min:fuel_mass_lb" in [m.name for m in opt.metrics]
+    grid = parse_study({"name": "c", "method": "grid", "metrics": ["passed"],
+                        "parameters": {"pao.fluid": {"choices": ["pao", "turbine_oil"]}}, "pareto": pareto})
+    cases = pd.DataFrame({"case_id": [0, 1], "status": ["ok", "ok"], "pao.fluid": ["pao", "turbine_oil"],
+                          "max:lca_supply_temp_degF": [60.0, 61.0], "min:fuel_mass_lb": [100.0, 120.0]})
+    out = pareto_outputs(grid, cases, _records(cases, [True, True]), tmp_path)
+    assert list(pd.read_csv(tmp_path / "pareto.csv")["pao.fluid"]) == ["pao", "turbine_oil"]
+    assert out["front"].all()
