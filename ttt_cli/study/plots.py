@@ -699,6 +699,7 @@ def plot_grid_metric(study: Study, ctx: _Context, cases: pd.DataFrame, metric: s
 # --- Pareto front -------------------------------------------------------------------------------------------------
 
 PARETO_LABELLED = 15        # front points named by case id when the front is at most this long
+PARETO_MARGIN = 0.16        # axes margin (fraction of the data's span) that keeps the "better" arrow clear
 
 
 def _staircase(x: np.ndarray, y: np.ndarray, sx: float, sy: float) -> tuple[np.ndarray, np.ndarray]:
@@ -715,13 +716,14 @@ def _staircase(x: np.ndarray, y: np.ndarray, sx: float, sy: float) -> tuple[np.n
 
 
 def _better_arrow(ax, sx: float, sy: float) -> None:
-    """A short arrow into the corner where both objectives of the panel are better (the axes keep a
-    margin, so the corner is clear of the points)."""
-    cx, cy = (0.015 if sx > 0 else 0.985), (0.02 if sy > 0 else 0.98)
-    tx, ty = cx + (0.085 if sx > 0 else -0.085), cy + (0.085 if sy > 0 else -0.085)
+    """A short arrow into the corner where both objectives of the panel are better, with "better" along
+    the edge beside it: both inside the margin the axes keep (:data:`PARETO_MARGIN`), clear of the points
+    even when the front sits in that corner."""
+    cx, cy = (0.012 if sx > 0 else 0.988), (0.015 if sy > 0 else 0.985)
+    tx, ty = cx + (0.06 if sx > 0 else -0.06), cy + (0.06 if sy > 0 else -0.06)
     ax.annotate("", xy=(cx, cy), xytext=(tx, ty), xycoords="axes fraction", textcoords="axes fraction",
                 zorder=6, arrowprops=dict(arrowstyle="-|>", color="0.3", lw=2.0, shrinkA=0, shrinkB=0))
-    ax.text(tx + (0.01 if sx > 0 else -0.01), ty + (0.01 if sy > 0 else -0.01), "better", transform=ax.transAxes,
+    ax.text(tx + (0.012 if sx > 0 else -0.012), cy, "better", transform=ax.transAxes,
             ha="left" if sx > 0 else "right", va="bottom" if sy > 0 else "top", fontsize=9, fontweight="bold",
             color="0.3", zorder=6)
 
@@ -790,7 +792,7 @@ def plot_pareto(study: Study, ctx: _Context, cases: pd.DataFrame, pareto: dict, 
             for r in np.flatnonzero(front):
                 ax.annotate(f"#{cases['case_id'].iloc[r]}", (x[r], y[r]), xytext=(6, 5), textcoords="offset points",
                             fontsize=8, color="0.2", zorder=5)
-        ax.margins(0.12)             # room for the "better" arrow in its corner
+        ax.margins(PARETO_MARGIN)
         for k, axis in ((i, "x"), (j, "y")):
             for v, text in infos[k].limits:
                 shown = _limit_in_view(ax, v, axis, text)
