@@ -23,6 +23,8 @@ block; the cost grows with n times the front's size.
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -211,7 +213,6 @@ def describe(spec: ParetoSpec) -> list[str]:
 def pareto_outputs(study, cases: pd.DataFrame, records: list[dict], out_dir) -> dict:
     """pareto.csv and what the Pareto sheet and pareto.png need, for a study with a ``[pareto]`` table:
     {"table", "sheet", "eligible", "front", "passed", "notes", "files"}."""
-    from pathlib import Path
     spec = study.pareto
     by_id = passed_by_case(records)
     passed = np.array([by_id.get(int(i), False) for i in cases["case_id"]], bool) if len(cases) else \
