@@ -60,7 +60,7 @@ def test_morris_table_validated_every_problem_at_once(tmp_path):
             "morris": {"trajectories": 4}}
     with pytest.raises(InputError, match="only applies with method = 'morris'"):
         parse_study(grid)
-    with pytest.raises(InputError, match="expected 'grid', 'sobol' or 'morris'"):
+    with pytest.raises(InputError, match="expected 'grid', 'sobol', 'morris' or 'optimize'"):
         parse_study(dict(grid, method="latin", morris={}))
 
 
