@@ -32,6 +32,23 @@ def case_summary(result) -> dict:
     return {"stats": stats, "limits": limits, "passed": bool(result.passed), "totals": totals}
 
 
+def combine_missions(summaries: dict[str, dict]) -> dict:
+    """One case flown on several missions (``{mission: summary}``, in the study's order): the summary
+    a metric without ``@mission`` reads, the worst over the missions — each channel's least minimum
+    and greatest maximum (no mean or final: those must name a mission), every mission's limits
+    (tagged with it), passed when every mission passed, and the TMS mass (the same hardware flies
+    them all) — with each mission's own summary under ``missions``."""
+    first = next(iter(summaries.values()))
+    stats = {}
+    for name in first["stats"]:
+        rows = [s["stats"][name] for s in summaries.values() if name in s["stats"]]
+        stats[name] = [min(r[0] for r in rows), max(r[1] for r in rows), float("nan"), float("nan")]
+    limits = [dict(r, mission=m) for m, s in summaries.items() for r in s["limits"]]
+    totals = {k: v for k, v in (first.get("totals") or {}).items() if k.startswith("tms_mass")}
+    return {"stats": stats, "limits": limits, "passed": all(s["passed"] for s in summaries.values()),
+            "totals": totals, "missions": summaries}
+
+
 def _stat_of(summary: dict, target: str, kind: str, channels) -> float:
     """``kind`` statistic of channel ``target`` (an SI or US output name) in the unit its name carries.
     Unit conversions are increasing affine maps, so min/max/mean/final convert like single values."""
@@ -51,7 +68,14 @@ def compute_metrics(summary: dict, metrics: tuple[Metric, ...], channels=None) -
         from ..aircraft.channels import all_channels
         channels = tuple(all_channels().values())
     out: dict[str, float] = {}
+    whole = summary
     for m in metrics:
+        summary = whole
+        if m.mission:             # one mission of a several-mission case
+            summary = (whole.get("missions") or {}).get(m.mission)
+            if summary is None:
+                out[m.name] = float("nan")
+                continue
         if m.kind == "passed":
             out[m.name] = 1.0 if summary["passed"] else 0.0
         elif m.kind == "total":        # NaN for a case stored before the totals
@@ -90,5 +114,17 @@ def with_metrics(records: list[dict], metrics: tuple[Metric, ...]) -> list[dict]
         s = r.get("summary")
         ok = r["status"] == "ok" and s is not None
         out.append(dict(r, metrics=compute_metrics(s, metrics, channels) if ok else None,
-                        limits={f"{x['channel']}.{x['bound']}": x["passed"] for x in s["limits"]} if ok else None))
+                        limits=limit_flags(s) if ok else None))
     return out
+
+
+def limit_flags(summary: dict) -> dict[str, bool]:
+    """``{"channel.bound": passed}``; a several-mission case also has ``"channel.bound@mission"`` for
+    each mission, and the plain key holds only when it held on every mission."""
+    flags: dict[str, bool] = {}
+    for x in summary["limits"]:
+        key = f"{x['channel']}.{x['bound']}"
+        flags[key] = flags.get(key, True) and bool(x["passed"])
+        if x.get("mission"):
+            flags[f"{key}@{x['mission']}"] = bool(x["passed"])
+    return flags

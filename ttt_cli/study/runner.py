@@ -22,7 +22,7 @@ from pathlib import Path
 from .. import __version__
 from ..framework.errors import InputError, Problem, SimulationError, shorten
 from ..io.paths import absolute_paths
-from .metrics import case_summary, check_metric_targets, with_metrics
+from .metrics import case_summary, check_metric_targets, combine_missions, with_metrics
 from .pool import NO_JOB_YET
 from .sampling import expected_rows, iter_cases
 from .spec import Study, _shown
@@ -54,25 +54,36 @@ def case_key(fingerprint_sha: str, case_id: int, overrides: dict) -> str:
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
 
 
-def run_case(params, case_id: int, key: str, overrides: dict, timeout_s=None) -> dict:
+def run_case(params, case_id: int, key: str, overrides: dict, timeout_s=None, missions: tuple[str, ...] = ()) -> dict:
     """Worker side: simulate one case and reduce it to its summary; never raises.
 
-    ``timeout_s`` is checked between solver steps (a clean failure that keeps the worker); a call that
-    never returns is stopped from outside by the pool."""
+    With ``missions`` the case is flown on each of them (one after the other, in this worker) and its
+    summary combines them (:func:`~ttt_cli.study.metrics.combine_missions`); the first that fails
+    fails the case, named. ``timeout_s`` is checked between solver steps (a clean failure that keeps
+    the worker), over all the case's missions; a call that never returns is stopped from outside by
+    the pool."""
     import ttt_cli
+    from .spec import MISSION_PARAMETER
     t0, started = time.perf_counter(), time.time()
     rec = {"key": key, "case_id": case_id, "overrides": overrides, "warnings": []}
+    flying = ""
     try:
-        p = params.with_overrides(overrides)
-
         def watchdog(t, t_end):
             if time.perf_counter() - t0 > timeout_s:
                 raise SimulationError(f"timed out after {timeout_s:g} s of wall time (at mission time {t:.0f} s)")
 
-        result = ttt_cli.simulate(p, progress=watchdog if timeout_s else None)
-        rec.update(status="ok", summary=case_summary(result), warnings=list(result.metadata.get("warnings", [])))
+        summaries, warnings = {}, []
+        for mission in missions or (None,):
+            flying = mission or ""
+            p = params.with_overrides(dict(overrides, **({MISSION_PARAMETER: mission} if mission else {})))
+            result = ttt_cli.simulate(p, progress=watchdog if timeout_s else None)
+            summaries[mission] = case_summary(result)
+            warnings += [f"{mission}: {w}" if mission else w for w in result.metadata.get("warnings", [])]
+        summary = combine_missions(summaries) if missions else summaries[None]
+        rec.update(status="ok", summary=summary, warnings=warnings)
     except Exception as exc:  # noqa: BLE001 - a case must never take the sweep down
-        rec.update(status="failed", error=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
+        where = f"on mission {flying!r}: " if flying else ""
+        rec.update(status="failed", error=f"{where}{type(exc).__name__}: {exc}", traceback=traceback.format_exc())
     rec["wall_s"] = time.perf_counter() - t0
     rec["peak_rss_mb"] = peak_rss_mb()
     rec["span"] = (os.getpid(), started, time.time())   # which worker, when: for timelines and benchmarks
@@ -117,8 +128,8 @@ def warm_worker(plugin_paths: tuple[str, ...] = ()):
     return None
 
 
-def _pool_task(_state, params, case_id, key, overrides, timeout_s):
-    return run_case(params, case_id, key, overrides, timeout_s)
+def _pool_task(_state, params, case_id, key, overrides, timeout_s, missions=()):
+    return run_case(params, case_id, key, overrides, timeout_s, missions)
 
 
 # ----------------------------------------------------------------------------- checks in the parent
@@ -201,6 +212,18 @@ def _validate_levels(study: Study, base) -> list[Problem]:
     return problems
 
 
+def _validate_missions(study: Study, base) -> list[Problem]:
+    """Each mission of ``missions = [...]`` checked as the workbook would take it."""
+    from .spec import MISSION_PARAMETER
+    problems = []
+    for m in study.missions:
+        try:
+            base.with_overrides({MISSION_PARAMETER: m})
+        except InputError as exc:
+            problems += [Problem(f"{m!r}: {p.message}", file=study.source, key="missions") for p in exc.problems]
+    return problems
+
+
 def prepare(study: Study, plugins: tuple[str, ...] = (), problems: list[Problem] | tuple = ()):
     """Load the base parameters and check the study against them: plugins required, parameter names
     and values, metric targets. Every problem (with those of the study file) in one InputError."""
@@ -219,6 +242,7 @@ def prepare(study: Study, plugins: tuple[str, ...] = (), problems: list[Problem]
         raise InputError(problems + needs + exc.problems, "invalid study") from None
     problems += check_requirements(study, ttt_cli.api.plugin_set(base.plugin_paths))
     problems += _validate_levels(study, base)
+    problems += _validate_missions(study, base)
     chans = all_channels()
     names = {c.name("us") for c in chans.values()} | {c.name("si") for c in chans.values()}
     limit_channels = set(base.table("Limits")["channel"])
@@ -321,7 +345,7 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
         if progress:
             progress("start", outcome)
         for i, k, ov in todo:
-            yield (i, (base, i, k, ov, study.case_timeout_s))
+            yield (i, (base, i, k, ov, study.case_timeout_s, study.missions))
 
     failed = _failed_record
     done = False
@@ -354,7 +378,7 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
 
 def _failed_record(job, reason) -> dict:
     """The record of a case whose worker died or overran (the pool's ``failed``)."""
-    i, (_base, _i, k, ov, _t) = job
+    i, (_base, _i, k, ov, *_rest) = job
     return {"key": k, "case_id": i, "overrides": ov, "status": "failed", "error": reason, "warnings": []}
 
 
@@ -402,7 +426,7 @@ def _run_optimization(study: Study, out_dir: Path, lock: StudyLock, plugins, n_w
                     recs[j] = have
                     reused[0] += 1
                     continue
-                feed.put((i, (base, i, k, ov, study.case_timeout_s)))
+                feed.put((i, (base, i, k, ov, study.case_timeout_s, study.missions)))
                 waiting[i] = j
             if waiting and results is None:
                 if backend == "dask":

@@ -48,7 +48,7 @@ MAX_NAME = 100
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9 _.+-]*$")
 
 TOP_KEYS = {"name", "params", "method", "workers", "plugins", "metrics", "parameters", "sobol", "morris",
-            "optimize", "case_timeout", "description", "pareto"}
+            "optimize", "case_timeout", "description", "pareto", "missions"}
 METHODS = ("grid", "sobol", "morris", "optimize")
 METHODS_TEXT = "'grid', 'sobol', 'morris' or 'optimize'"
 SOBOL_KEYS = {"n", "second_order", "seed"}
@@ -63,6 +63,10 @@ OPTIMIZE_DEFAULT_GENERATIONS = 10
 # for an objective in degF, so by default every generation is flown: the budget is the user's choice
 OPTIMIZE_DEFAULT_TOLERANCE = 0.0
 ALL_LIMITS = "passed"                 # the constraint "every thermal limit holds"
+MISSION_PARAMETER = "environment.mission"      # the workbook row that selects a library mission
+# without a mission named, a metric of a several-mission case is its worst over the missions; these
+# have no worst (a mean or a final value of which mission?), so they must name one
+PER_MISSION_ONLY = ("mean", "final")
 _CONSTRAINT_RE = re.compile(r"^\s*(?P<metric>\S.*?)\s*(?P<op>>=|<=)\s*(?P<value>[-+0-9.eE]+)\s*$")
 METRIC_KINDS = ("max", "min", "final", "mean", "time_outside", "margin", "passed")
 PARETO_KEYS = {"minimize", "maximize", "passing_only"}
@@ -77,12 +81,13 @@ class Metric:
 
     kind: str
     target: str = ""
+    mission: str = ""      # ``...@ground_hold``: on that mission of the study's ``missions`` only
 
     @property
     def name(self) -> str:
-        if self.kind == "total":
-            return self.target
-        return self.kind if self.kind == "passed" else f"{self.kind}:{self.target}"
+        base = self.target if self.kind == "total" else self.kind if self.kind == "passed" else \
+            f"{self.kind}:{self.target}"
+        return f"{base}@{self.mission}" if self.mission else base
 
 
 @dataclass(frozen=True)
@@ -208,6 +213,7 @@ class Study:
     description: str = ""
     extra: dict = field(default_factory=dict)
     pareto: ParetoSpec | None = None
+    missions: tuple[str, ...] = ()   # every case flies each of these (library names), see README
 
     def settings(self) -> dict:
         """What a stored study must agree with before its cases can be reused or analysed."""
@@ -219,6 +225,8 @@ class Study:
                        morris_optimal_trajectories=self.morris_optimal)
         if self.optimize is not None:
             out["optimize"] = self.optimize.as_dict()
+        if self.missions:
+            out["missions"] = list(self.missions)
         return out
 
     @property
@@ -335,9 +343,37 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
         metrics = metrics + tuple(extra)
         if not any(m.kind == "passed" for m in metrics):
             metrics = metrics + (Metric("passed"),)
+    missions = _missions(doc.get("missions", []), ranges, metrics, bad)
     return Study(name.strip(), method, ranges, metrics, params_path, workers, requires, float(timeout), n, second,
                  seed, r, levels, optimal, opt, source=f, description=str(doc.get("description", "")),
-                 pareto=pareto), problems
+                 pareto=pareto, missions=missions), problems
+
+
+def _missions(raw, ranges, metrics, bad) -> tuple[str, ...]:
+    """``missions``: library missions every case flies (the names are checked against the library with
+    the workbook); and the metrics' ``@mission`` qualifiers against it."""
+    names: tuple[str, ...] = ()
+    if not (isinstance(raw, list) and all(isinstance(m, str) and m.strip() for m in raw)):
+        bad("missions", f"is {clip(raw, 42)}; expected a list of mission names, e.g. [\"strike\", \"ground_hold\"] "
+                        "(`ttt missions` lists them)")
+    else:
+        names = tuple(m.strip() for m in raw)
+        for m in {m for m in names if names.count(m) > 1}:
+            bad("missions", f"{m!r} listed twice")
+        names = tuple(dict.fromkeys(names))
+    if names and any(p.name == MISSION_PARAMETER for p in ranges):
+        bad(f"parameters.{MISSION_PARAMETER}", "a study with missions = [...] flies every case on each of them; "
+                                               f"choose the missions there or vary {MISSION_PARAMETER} here, not both")
+    for m in metrics:
+        if m.mission and m.mission not in names:
+            bad("metrics", f"{m.name!r} names mission {m.mission!r}, which is not in the study's missions = "
+                           f"{list(names)}" + ("" if names else ": list the missions every case flies"))
+        if len(names) > 1 and not m.mission and m.kind in PER_MISSION_ONLY:
+            bad("metrics", f"{m.name!r}: with several missions a {m.kind} value must name its mission, e.g. "
+                           f"'{m.name}@{names[0]}'")
+        if len(names) > 1 and not m.mission and m.kind == "total" and m.target.startswith("fuel_burned"):
+            bad("metrics", f"{m.name!r}: each mission burns its own fuel; name one, e.g. '{m.name}@{names[0]}'")
+    return names
 
 
 def _whole(v) -> bool:
@@ -416,12 +452,14 @@ def _metrics(raw, bad, key: str = "metrics") -> tuple[Metric, ...]:
         if not isinstance(m, str):
             bad(at, f"is {m!r}; expected text 'kind:target'")
             continue
+        m, _at, mission = m.partition("@")
+        mission = mission.strip()
         kind, colon, target = m.partition(":")
         kind, target = kind.strip(), target.strip()
         if not colon and kind not in METRIC_KINDS:        # a bare name: a mission total
             from .metrics import TOTAL_METRICS
             if kind in TOTAL_METRICS:
-                out.append(Metric("total", kind))
+                out.append(Metric("total", kind, mission))
             else:
                 bad(at, f"unknown metric {kind!r}{suggest(kind, TOTAL_METRICS + METRIC_KINDS)}; "
                                      f"a metric is 'kind:target' (kinds: {', '.join(METRIC_KINDS)}) or a mission "
@@ -435,7 +473,7 @@ def _metrics(raw, bad, key: str = "metrics") -> tuple[Metric, ...]:
             bad(at, f"{kind!r} needs a target, e.g. '{kind}:lca_supply_temp" +
                 ("_degF'" if kind in ("max", "min", "final", "mean") else "'"))
             continue
-        out.append(Metric(kind, target))
+        out.append(Metric(kind, target, mission))
     names = [m.name for m in out]
     for n in {n for n in names if names.count(n) > 1}:
         bad(key, f"{n!r} listed twice")
