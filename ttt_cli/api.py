@@ -186,6 +186,7 @@ def _add_run_metadata(result: Result, params: Params, wall0: float) -> Result:
         "input_file": params.source,
         "input_file_sha256": params.file_sha256,
         "params_sha256": params.digest(),
+        "mission": mission_flown(params),
         "plugins": plugin_set(params.plugin_paths).describe(),
         "models": models_used(params),
         "fluids": fluids_used(params),
@@ -195,6 +196,17 @@ def _add_run_metadata(result: Result, params: Params, wall0: float) -> Result:
     if broken:
         result.metadata["plugins_not_loaded"] = [{"name": b.name, "source": b.source, "error": b.error} for b in broken]
     return result
+
+
+def mission_flown(params: Params) -> dict:
+    """The mission the run flies: ``name`` (``workbook`` for the workbook's own Mission and HeatLoads
+    sheets, else the library mission), its ``description``, ``file`` and the day and initial
+    conditions it ``sets`` (value, unit, source as written in the mission file)."""
+    from .components.environment.library import WORKBOOK, mission_expansion
+    record = params.expanded.get("environment.mission")
+    if record is None:       # a Params built without expansion (e.g. by hand): its own sheets
+        record = mission_expansion(WORKBOOK, params.schema)[2]
+    return dict(record)
 
 
 def fluids_used(params: Params) -> dict[str, dict]:

@@ -86,31 +86,45 @@ PLUGIN_OPTION = click.option("--plugin", "plugins", multiple=True, type=click.Pa
 @click.option("--traceback", "show_traceback", is_flag=True,
               help="when the simulation fails, also print the Python traceback (for plugin authors)")
 @click.option("--timings", is_flag=True, help="print where the command's time went (workbook, mission, outputs)")
+@click.option("--mission", "mission", metavar="NAME", default=None,
+              help="fly library mission NAME instead of the workbook's (sets environment.mission; "
+                   "`ttt missions` lists them)")
 @PLUGIN_OPTION
 @handle_input_errors
-def run(params_file, out_dir, unit_system, plugins, strict, show_traceback, timings):
+def run(params_file, out_dir, unit_system, plugins, strict, show_traceback, timings, mission):
     """Simulate the mission from PARAMS_FILE (default params/template.xlsx, else the bundled one)."""
     from .report import figure_workers
     t0 = time.perf_counter()
     figures = figure_workers.start()          # they get ready while the workbook is read and the mission flown
     try:
         _run(params_file, out_dir, unit_system, plugins, strict, show_traceback, figures,
-             {"t0": t0} if timings else None)
+             {"t0": t0} if timings else None, mission)
     finally:
         if figures is not None:
             figures.close()
 
 
-def _run(params_file, out_dir, unit_system, plugins, strict, show_traceback, figures, timings):
-    from .api import load_params, simulate
-    from .framework.errors import SimulationError
+def _run(params_file, out_dir, unit_system, plugins, strict, show_traceback, figures, timings, mission=None):
+    from .api import load_params, mission_flown, simulate
+    from .framework.errors import ParameterError, Problem, SimulationError
     path = _resolve_params_path(params_file)
     _warn_broken_plugins(plugins)
     params = load_params(path, plugins=plugins)
+    if mission is not None:
+        try:
+            params = params.with_overrides({"environment.mission": mission})
+        except ParameterError as exc:     # name the option, not only the parameter it sets
+            raise ParameterError([Problem(p.message, file=p.file, key=p.key if p.file else f"--mission "
+                                          f"({p.key})") for p in exc.problems], "invalid --mission") from None
     t_read = time.perf_counter()
     out = Path(out_dir) if out_dir else Path("reports") / f"run-{datetime.now():%Y%m%d-%H%M%S}"
     make_out_dir(out)
     console.print(f"ttt {__version__}: simulating [bold]{escape(str(path))}[/]")   # a path is text, not markup
+    flown = mission_flown(params)
+    if flown["name"] != "workbook":
+        sets = ", ".join(f"{k} = {v['value']:g} {v['unit']}" for k, v in flown["sets"].items())
+        console.print(f"mission [bold]{escape(flown['name'])}[/] (its waypoints and heat loads replace the "
+                      f"workbook's Mission and HeatLoads sheets{'; ' + escape(sets) if sets else ''})")
     _note_if_compiling()
     with Progress(TextColumn("mission time"), BarColumn(), TextColumn("{task.fields[clock]}"),
                   TimeElapsedColumn(), console=console, transient=False) as bar:
@@ -379,6 +393,26 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
         console.print(f"wrote {escape(str(f))}")
     if outcome.failed:
         sys.exit(1)
+
+
+@main.command("missions")
+@handle_input_errors
+def missions_cmd():
+    """List the mission library: each mission's name, duration, day and what it stresses. Fly one with
+    `ttt run --mission NAME` or `environment.mission = NAME` in the workbook or a study."""
+    from .components.environment.library import mission_names, read_mission
+    t = Table(title="ttt missions", header_style="bold", box=box.SIMPLE_HEAD)
+    t.add_column("mission", no_wrap=True)
+    t.add_column("min", no_wrap=True, justify="right")
+    t.add_column("day", no_wrap=True)
+    t.add_column("what it stresses", ratio=1, min_width=30)
+    for name in mission_names():
+        m = read_mission(name)
+        day = m.parameters.get("environment.temp_offset")
+        t.add_row(name, f"{m.waypoints[-1][0]:g}", f"ISA {day[0]:+g} {day[1]}" if day else "workbook's",
+                  m.description)
+    console.print(t)
+    console.print("workbook: the Mission and HeatLoads sheets of the workbook (environment.mission's default)")
 
 
 @main.command("plugins")

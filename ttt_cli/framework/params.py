@@ -129,10 +129,37 @@ class Params:
         self.source = source
         self.file_sha256 = file_sha256
         self.plugin_paths = tuple(plugin_paths)   # local plugin files the models come from
+        # per expanding parameter (environment.mission): what its expansion replaced (the workbook's
+        # own values and tables, restored when the choice changes) and its record for the run
+        self._own: dict[str, tuple[dict, dict]] = {}
+        self.expanded: dict[str, dict] = {}
 
-    def _replace(self, values=None, tables=None) -> "Params":
-        return Params(self.schema, self._values if values is None else values,
-                      self._tables if tables is None else tables, self.source, self.file_sha256, self.plugin_paths)
+    def _replace(self, values=None, tables=None, own=None, expanded=None) -> "Params":
+        out = Params(self.schema, self._values if values is None else values,
+                     self._tables if tables is None else tables, self.source, self.file_sha256, self.plugin_paths)
+        out._own = dict(self._own if own is None else own)
+        out.expanded = dict(self.expanded if expanded is None else expanded)
+        return out
+
+    def _expand(self, values: dict, tables: dict, own: dict, expanded: dict, names) -> list[Problem]:
+        """Apply the expanding parameters ``names`` (their values already in ``values``) in place:
+        first restore what an earlier choice replaced, then put in what the new one sets."""
+        problems: list[Problem] = []
+        for name in names:
+            spec = self.schema.param(name)
+            old_values, old_tables = own.pop(name, ({}, {}))
+            values.update(old_values)
+            tables.update(old_tables)
+            try:
+                new_values, new_tables, record = spec.expands(values[name], self.schema)
+            except ParameterError as exc:
+                problems += exc.problems
+                continue
+            own[name] = ({k: values[k] for k in new_values if k in values}, {s: tables[s] for s in new_tables})
+            values.update(new_values)
+            tables.update(new_tables)
+            expanded[name] = record
+        return problems
 
     def __getitem__(self, name: str):
         try:
@@ -177,6 +204,7 @@ class Params:
         """
         problems: list[Problem] = []
         values = dict(self._values)
+        given: dict[str, Any] = {}
         for name, raw in overrides.items():
             if not self.schema.has(name):
                 problems.append(Problem(f"unknown parameter{name_hint(self.schema, name)}", key=name))
@@ -189,11 +217,18 @@ class Params:
             if err:
                 problems.append(Problem(f"value {err}", key=name))
             else:
-                values[name] = si
+                given[name] = si
+        # a choice that selects data (environment.mission) goes first; the other overrides win over it
+        expanding = [n for n in given if self.schema.param(n).expands is not None]
+        tables, own, expanded = dict(self._tables), dict(self._own), dict(self.expanded)
+        values.update({n: given[n] for n in expanding})
+        if not problems:
+            problems += self._expand(values, tables, own, expanded, expanding)
+        values.update({n: v for n, v in given.items() if n not in expanding})
         problems += agreement_problems(self.schema, values)
         if problems:
             raise ParameterError(problems, "invalid parameter overrides")
-        return self._replace(values=values)
+        return self._replace(values=values, tables=tables, own=own, expanded=expanded)
 
     def with_parameters(self, specs) -> "Params":
         """A new set with extra parameter rows (:class:`~ttt_cli.framework.schema.ParamSpec`) at their
@@ -299,7 +334,16 @@ def build_params(schema: Schema, raw_values: Mapping[str, tuple[Any, str | None,
     problems += agreement_problems(schema, values, lambda name: raw_values[name][2])
     if problems:
         raise ParameterError(problems)
-    return Params(schema, values, tables, source=source, file_sha256=file_sha256)
+    params = Params(schema, values, tables, source=source, file_sha256=file_sha256)
+    # the workbook's own choice of data (environment.mission = a library mission) replaces its sheets
+    expanding = [p.name for p in schema.params if p.expands is not None and p.name in values]
+    if expanding:
+        values, tables, own, expanded = dict(values), dict(tables), {}, {}
+        problems = params._expand(values, tables, own, expanded, expanding)
+        if problems:
+            raise ParameterError(problems)
+        params = params._replace(values=values, tables=tables, own=own, expanded=expanded)
+    return params
 
 
 def agreement_problems(schema: Schema, values: Mapping[str, Any], where=None) -> list[Problem]:
@@ -320,6 +364,12 @@ def agreement_problems(schema: Schema, values: Mapping[str, Any], where=None) ->
 
 def _at(where: Problem, message: str) -> Problem:
     return Problem(message, file=where.file, sheet=where.sheet, cell=where.cell, key=where.key)
+
+
+def build_table(tspec: TableSpec, rows, problems: list[Problem], file: str | None = None) -> Table | None:
+    """Validate raw table rows (column -> (raw value, unit, Problem locating the cell)) into a
+    :class:`Table`, appending every problem to ``problems`` (None when there was one)."""
+    return _build_table(tspec, rows, problems, file)
 
 
 def _build_table(tspec: TableSpec, rows, problems: list[Problem], file: str | None = None) -> Table | None:

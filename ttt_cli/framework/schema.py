@@ -48,6 +48,9 @@ class ParamSpec:
     kind: str = "float"
     choices: tuple[str, ...] | None = None
     difference: bool = False
+    # a choice that selects data (a library mission): expands(value, schema) -> (values SI, tables, record);
+    # the values and tables it returns replace the workbook's own (explicit overrides still win)
+    expands: Callable | None = None
 
     @property
     def section(self) -> str:

@@ -305,6 +305,9 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
     failed = [f"{r.channel} {r.bound} ({format_windows(r.windows, ', ')})" for r in result.limits if not r.passed]
     if failed:
         rows.append(("violated limits", "; ".join(failed), ""))
+    mission = meta.get("mission") or {}
+    if mission.get("name"):
+        rows += [("mission", mission["name"], ""), ("mission description", mission.get("description", ""), "")]
     rows.append(("mission duration", (t[-1] - t[0]) / 60.0, "min"))
     if data.has("fuel_mass"):
         fuel, u = data.values("fuel_mass"), data.unit_label("fuel_mass")
@@ -333,7 +336,7 @@ def summary_rows(result: Result, unit_system: str = "us") -> list[tuple[str, Any
 
 
 # what the terminal shows of summary_rows, and how (the rest is in summary.xlsx)
-_TERMINAL_SUMMARY = {"mission duration": "{:.1f}", "fuel at start": "{:,.0f}", "fuel at end": "{:,.0f}",
+_TERMINAL_SUMMARY = {"mission": "{}", "mission duration": "{:.1f}", "fuel at start": "{:,.0f}", "fuel at end": "{:,.0f}",
                      "fuel used": "{:,.0f}", "peak thrust (all engines)": "{:,.0f}", "solver": "{}", "solver steps": "{:d}",
                      "solver RHS evaluations": "{:d}", "solver Jacobians": "{:d}", "wall time": "{:.2f}"}
 

@@ -15,7 +15,8 @@ class Vehicle:
     def build(self, inst, params, ctx) -> Built:
         v = params.section("vehicle")
         return Built(KIND, np.array([v["zero_fuel_mass"], v["wing_area"], v["cd0"], v["induced_drag_factor"],
-                                     v["drag_rise_mach"], v["drag_rise_slope"]], dtype=np.float64))
+                                     v["drag_rise_mach"], v["drag_rise_slope"], v["lift_off_cl"],
+                                     v["rolling_friction"]], dtype=np.float64))
 
 
 VEHICLE = Vehicle()

@@ -17,4 +17,11 @@ VEHICLE = (
       0.5, 1.2),
     P("vehicle.drag_rise_slope", 0.5, "-", "compressibility drag rise dCD = slope (M - Mdd)^2",
       "gives dCD ~ 0.002 at Mdd + 0.06", 0.0, 20.0),
+    P("vehicle.lift_off_cl", 1.3, "-", "lift coefficient at lift-off: the most the wing carries; below the "
+      "speed where it carries the weight, the wheels carry the rest (ground hold, taxi, take-off roll)",
+      "engineering assumption: take-off C_Lmax ~1.6 with flaps, lift-off at 1.1 V_stall (C_Lmax / 1.21); "
+      "the default mission needs at most 0.96 airborne", 0.3, 4.0),
+    P("vehicle.rolling_friction", 0.03, "-", "rolling-resistance coefficient of the wheels on the runway "
+      "(times the weight on the wheels)", "dry concrete or asphalt, brakes off: 0.03-0.05 (Raymer, Aircraft "
+      "Design: A Conceptual Approach, Table 17.1)", 0.0, 0.5),
 )

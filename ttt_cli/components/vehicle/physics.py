@@ -6,6 +6,13 @@ with the parabolic polar C_D = C_D0 + K C_L² plus a quadratic compressibility r
 divergence Mach number, slope (M - M_dd)². The thrust that holds the schedule, D + W sin γ + (W/g) dV/dt,
 is negative in a steep decelerating descent: the engines cannot deliver it (they saturate at idle)
 and speed brakes are assumed to absorb the rest.
+
+On the ground (ground hold, taxi, take-off roll) the wing cannot carry the weight: C_L is capped at
+its lift-off value C_L,LOF and the wheels carry the rest, N = W cos γ - q S C_L,LOF, with rolling
+resistance μ_r N while the aircraft moves (Raymer, ch. 17 ground roll: T - D - μ_r (W - L) = (W/g) dV/dt).
+Without the cap, C_L = W/(q S) and the induced drag K W²/(q S) grow without bound as the speed falls.
+The resistance ramps in over the first Mach 0.003 (~1 m/s) so a standing aircraft (held by its brakes)
+demands no thrust. Airborne, C_L stays below the cap and N is exactly 0.
 """
 from __future__ import annotations
 
@@ -13,29 +20,41 @@ from numba import njit
 
 from ...framework.constants import G0_M_S2
 
-ZFM, WING, CD0, KIND_, MDD, DRS = range(6)
+ZFM, WING, CD0, KIND_, MDD, DRS, CLMAX, MU_ROLL = range(8)
+ROLLING_MACH = 0.003     # ~1 m/s: rolling resistance ramps in from rest (an engineering smoothing)
 FUEL_MASS, MACH, Q, SIN_G, COS_G, ACCEL, MASS, LIFT, DRAG, DEMAND = range(10)
 
 
 @njit(cache=True, error_model="numpy")
 def vehicle_forces(mass_kg, mach, dynamic_pressure_Pa, sin_gamma, cos_gamma, acceleration_m_s2, wing_area_m2, cd0,
-                   induced_drag_factor, drag_rise_mach, drag_rise_slope):
-    """(lift N, drag N, thrust that holds the schedule N) of the aircraft of ``mass_kg``; C_L uses a
-    dynamic pressure of at least 1 Pa so the aircraft at rest stays finite."""
+                   induced_drag_factor, drag_rise_mach, drag_rise_slope, lift_off_cl, rolling_friction):
+    """(lift N, drag N, thrust that holds the schedule N, wheel load N) of the aircraft of ``mass_kg``.
+    C_L is what carries the weight, at most ``lift_off_cl``; the rest of the weight is on the wheels
+    (0 when airborne) and costs ``rolling_friction`` times that load while rolling. The required C_L
+    uses a dynamic pressure of at least 1 Pa so the aircraft at rest stays finite."""
     weight = mass_kg * G0_M_S2
     q = dynamic_pressure_Pa
     cl = weight * cos_gamma / ((1.0 if q < 1.0 else q) * wing_area_m2)
+    wheels = 0.0
+    if cl > lift_off_cl:
+        cl = lift_off_cl
+        wheels = weight * cos_gamma - cl * q * wing_area_m2
+        wheels = 0.0 if wheels < 0.0 else wheels
     over = mach - drag_rise_mach
     over = 0.0 if over < 0.0 else over
     drag = q * wing_area_m2 * (cd0 + induced_drag_factor * cl * cl + drag_rise_slope * over * over)
-    return cl * q * wing_area_m2, drag, drag + weight * (sin_gamma + acceleration_m_s2 / G0_M_S2)
+    rolling = mach / ROLLING_MACH
+    rolling = rolling_friction * wheels * (0.0 if rolling < 0.0 else (1.0 if rolling > 1.0 else rolling))
+    return (cl * q * wing_area_m2, drag, drag + rolling + weight * (sin_gamma + acceleration_m_s2 / G0_M_S2),
+            wheels)
 
 
 @njit(cache=True, error_model="numpy")
 def vehicle(c, S, io, P):
     mass = P[ZFM] + S[io[FUEL_MASS], c]
-    lift, drag, demand = vehicle_forces(mass, S[io[MACH], c], S[io[Q], c], S[io[SIN_G], c], S[io[COS_G], c],
-                                        S[io[ACCEL], c], P[WING], P[CD0], P[KIND_], P[MDD], P[DRS])
+    lift, drag, demand, _ = vehicle_forces(mass, S[io[MACH], c], S[io[Q], c], S[io[SIN_G], c], S[io[COS_G], c],
+                                           S[io[ACCEL], c], P[WING], P[CD0], P[KIND_], P[MDD], P[DRS], P[CLMAX],
+                                           P[MU_ROLL])
     S[io[MASS], c] = mass
     S[io[LIFT], c] = lift
     S[io[DRAG], c] = drag
