@@ -22,13 +22,15 @@ class PlotData:
     channels: dict[str, Channel]
     limits: list[LimitResult] = field(default_factory=list)
     unit_system: str = "us"
+    mission: str = ""                        # the mission flown (metadata "mission" name), for titles
 
     @classmethod
     def from_result(cls, result, unit_system: str = "us") -> "PlotData":
         if unit_system not in ("us", "si"):
             raise ValueError(f"units must be 'us' or 'si', not {unit_system!r}")
+        mission = (result.metadata or {}).get("mission") or {}
         return cls(result.columns, {c.base: c for c in result.channels}, result.limits_in(unit_system),
-                   unit_system)
+                   unit_system, str(mission.get("name") or "") if isinstance(mission, dict) else "")
 
     @property
     def t_s(self) -> np.ndarray:

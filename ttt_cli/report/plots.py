@@ -446,7 +446,8 @@ def plot_dashboard(data: PlotData, path) -> Path:
     n_fail = sum(not lr.passed for lr in data.limits)
     verdict = "no limits" if not data.limits else (
         "all limits PASS" if n_fail == 0 else f"{n_fail} limit{'s' if n_fail > 1 else ''} FAIL")
-    fig.suptitle(f"ttt run dashboard — {verdict}, mission {data.t_min[-1]:.1f} min, "
+    name = f" {data.mission}" if data.mission and data.mission != "workbook" else ""
+    fig.suptitle(f"ttt run dashboard — {verdict}, mission{name} {data.t_min[-1]:.1f} min, "
                  f"{'US customary' if data.unit_system == 'us' else 'SI'} units",
                  fontsize=14, fontweight="bold")
     return _save(fig, path)

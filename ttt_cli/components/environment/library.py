@@ -191,15 +191,16 @@ def default_rows(sheet: str) -> tuple:
     return m.waypoints if sheet == MISSION_SHEET else m.heat_loads
 
 
-def mission_expansion(name: str, schema) -> tuple[dict, dict, dict]:
+def mission_expansion(name: str, schema, folder: str | None = None) -> tuple[dict, dict, dict]:
     """What selecting mission ``name`` sets: (parameter values in SI, tables by sheet, the record for
     the run's metadata). ``workbook`` sets nothing: the workbook's own sheets fly. Values are checked
-    with the workbook's schema (units, bounds, increasing times); problems name the file and key."""
+    with the workbook's schema (units, bounds, increasing times); problems name the file and key.
+    ``folder``: another folder of mission files (tests), else the library."""
     from ...framework.params import build_table, check_value
     if name == WORKBOOK:
         return {}, {}, {"name": WORKBOOK, "description": "the Mission and HeatLoads sheets of the workbook",
                         "file": None, "sets": {}}
-    m = read_mission(name)
+    m = read_mission(name, folder)
     problems: list[Problem] = []
     values = {}
     for pname, (raw, unit, _) in m.parameters.items():
