@@ -766,6 +766,45 @@ def _(tmp):
     return run_argv()
 
 
+# ----------------------------------------------------------------------------- missions
+@case("wb-mission-unknown-name", "environment.mission 'moon' in the workbook", 2,
+      "bad.xlsx", "General!B", "environment.mission", "'moon'", "ground_hold, low_loiter, strike")
+def _(tmp):
+    book(tmp, lambda wb: _set(wb, "environment.mission", "moon"))
+    return run_argv()
+
+
+@case("cli-run-unknown-mission", "ttt run --mission ground_hodl", 2,
+      "--mission", "'ground_hodl'", "did you mean 'ground_hold'", "workbook, ground_hold, low_loiter, strike",
+      check=_no_file("out"))
+def _(tmp):
+    return ["run", "--mission", "ground_hodl", "--out", "out"]
+
+
+def _package_with_broken_mission(tmp: Path, name: str, change: Callable[[str], str]) -> None:
+    """A copy of the ttt_cli package in ``tmp`` (the process imports it from its working folder) whose
+    library mission ``name`` is edited by ``change``."""
+    src = Path(ttt_cli.__file__).parent
+    shutil.copytree(src, tmp / "ttt_cli", ignore=shutil.ignore_patterns("__pycache__", "*.xlsx"))
+    shutil.copyfile(src / "data" / "template.xlsx", tmp / "ttt_cli" / "data" / "template.xlsx")
+    f = tmp / "ttt_cli" / "data" / "missions" / f"{name}.toml"
+    f.write_text(change(f.read_text()))
+
+
+@case("mission-library-broken", "a library mission with a text Mach, a load without heats and an aircraft "
+      "parameter", 2, "low_loiter.toml", "waypoints[2].mach", "expected a number in -",
+      "heat_loads[1].heat_kW", "parameters.vehicle.cd0", "not the aircraft", check=_no_file("out"))
+def _(tmp):
+    def change(text):
+        text = text.replace('mach = 0.5, altitude_ft = 2000.0, note = "on station low"',
+                            'mach = "slow", altitude_ft = 2000.0, note = "on station low"')
+        text = text.replace("heat_kW = [30.0, 30.0, 42.0, 42.0, 30.0, 30.0]\n", "", 1)
+        return text.replace("[parameters]\n", '[parameters]\n"vehicle.cd0" = { value = 0.02, unit = "-", '
+                                               'source = "x" }\n', 1)
+    _package_with_broken_mission(tmp, "low_loiter", change)
+    return ["run", "--mission", "low_loiter", "--out", "out"]
+
+
 # ----------------------------------------------------------------------------- study files
 def study(tmp: Path, body: str, name: str = "s.toml", params: str | None = None, *more) -> list[str]:
     """Write a study file and return the sweep arguments (output to ./out)."""
