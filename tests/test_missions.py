@@ -224,6 +224,25 @@ def test_low_loiter_burns_more_and_ends_warmer_and_lighter_than_strike(flights, 
     assert not any("fuel exhausted" in w for w in r.metadata.get("warnings", []))
 
 
+@pytest.mark.slow
+def test_a_ram_air_exchanger_gives_nothing_at_rest_and_heats_in_the_hot_climb(flights, default_params):
+    """The architecture variant with a PAO/ram-air exchanger (tests/test_architecture.py) on the ground
+    hold: a stagnant ram stream stays finite and closes the ledger, and it cannot cool the standing
+    aircraft's avionics. In the climb-out of a hot day the ram air's recovery temperature (~110 degF at
+    Mach 0.5 near the ground) is above the PAO's 60 degF: the exchanger heats the loop and the IPP
+    works harder."""
+    from ttt_cli.aircraft.model import AircraftModel
+    from .test_architecture import ram_air_params, ram_air_variant
+    p = ram_air_params(default_params.with_overrides({"environment.mission": "ground_hold"}))
+    r = AircraftModel(p, ttt_cli.api.model_catalog(()), architecture=ram_air_variant()).run()
+    assert abs(r.metadata["energy_ledger"]["closure_error"]) < 1e-6
+    base = flights["ground_hold"]
+    hold, climb = _window(base, 5.0, 40.0), _window(base, 55.0, 61.0)
+    assert np.all(r.series("ipp_valve_position")[hold] > 0.999)          # the IPP is still starved
+    assert np.max(np.abs(r.series("lca_supply_temp_K")[hold] - base.series("lca_supply_temp_K")[hold])) < 0.3
+    assert r.series("ipp_pt_power_W")[climb].mean() > 1.1 * base.series("ipp_pt_power_W")[climb].mean()
+
+
 # ------------------------------------------------------------------------------------- commands
 def test_ttt_missions_lists_each_with_its_description():
     r = ttt("missions")
