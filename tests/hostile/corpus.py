@@ -527,7 +527,7 @@ def _append(sheet: str, *rows):
 
 
 @case("wb-unknown-param", "an unknown row 'vehicle.wing_aera'", 2,
-      "bad.xlsx", "Vehicle!A8", "unknown parameter 'vehicle.wing_aera'", "did you mean 'vehicle.wing_area'")
+      "bad.xlsx", "Vehicle!A10", "unknown parameter 'vehicle.wing_aera'", "did you mean 'vehicle.wing_area'")
 def _(tmp):
     book(tmp, _append("Vehicle", ("vehicle.wing_aera", 2000, "ft^2")))
     return run_argv()
@@ -541,7 +541,7 @@ def _(tmp):
 
 
 @case("wb-35k-name", "a 35,000-character name cell", 2,
-      "bad.xlsx", "Vehicle!A8", "unknown parameter", "(35,000 characters)", check=_longest_line(600))
+      "bad.xlsx", "Vehicle!A10", "unknown parameter", "(35,000 characters)", check=_longest_line(600))
 def _(tmp):
     rewrite(tmp, sheet_part("Vehicle"), add_rows_xml(["x" * 35_000]))
     return run_argv()
@@ -553,7 +553,7 @@ def _(tmp):
     return run_argv()
 
 
-@case("wb-duplicate-row", "vehicle.cd0 twice", 2, "bad.xlsx", "Vehicle!A8", "'vehicle.cd0' appears twice",
+@case("wb-duplicate-row", "vehicle.cd0 twice", 2, "bad.xlsx", "Vehicle!A10", "'vehicle.cd0' appears twice",
       "Vehicle!A4")
 def _(tmp):
     book(tmp, _append("Vehicle", ("vehicle.cd0", 0.02, "-")))
