@@ -74,6 +74,11 @@ def test_override_replaces_tables_day_and_initial_conditions_and_switching_back_
     warm = default_params.with_overrides({"environment.mission": "ground_hold", "environment.temp_offset": 10})
     assert warm.display("environment.temp_offset") == pytest.approx(10.0)
     assert warm.table("Mission")["mach"][0] == 0.0
+    assert warm.expanded["environment.mission"]["overridden"] == ["environment.temp_offset"]
+    assert "overridden" not in gh.expanded["environment.mission"]
+    edited = gh.with_table("HeatLoads", {"load": ["x", "x"], "system": ["REPS"] * 2, "sink": ["pao"] * 2,
+                                         "time": [0, 61], "heat": [1, 1]})
+    assert edited.expanded["environment.mission"]["overridden"] == ["HeatLoads"]
     # from one library mission to another, and back to the workbook's own sheets
     ll = gh.with_overrides({"environment.mission": "low_loiter"})
     assert ll.display("environment.temp_offset") == pytest.approx(0.0)

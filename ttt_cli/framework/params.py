@@ -225,6 +225,7 @@ class Params:
         if not problems:
             problems += self._expand(values, tables, own, expanded, expanding)
         values.update({n: v for n, v in given.items() if n not in expanding})
+        _note_overridden(own, expanded, [n for n in given if n not in expanding])
         problems += agreement_problems(self.schema, values)
         if problems:
             raise ParameterError(problems, "invalid parameter overrides")
@@ -269,7 +270,9 @@ class Params:
             raise ParameterError(problems, f"invalid {sheet} table")
         tables = dict(self._tables)
         tables[sheet] = table
-        return self._replace(tables=tables)
+        expanded = dict(self.expanded)
+        _note_overridden(self._own, expanded, [sheet])
+        return self._replace(tables=tables, expanded=expanded)
 
     def digest(self) -> str:
         """SHA-256 of the SI values and tables: identical inputs give identical digests."""
@@ -287,6 +290,17 @@ class Params:
                 out.append({"name": spec.name, "value": self.display(spec.name), "unit": spec.unit,
                             "description": spec.description, "source": spec.source})
         return out
+
+
+def _note_overridden(own: dict, expanded: dict, keys) -> None:
+    """Record in an expansion's record (``overridden``) the values or tables it set that were then
+    replaced explicitly: the run must not claim a mission's day when a study changed it."""
+    for name, (values, tables) in own.items():
+        hit = [k for k in keys if k in values or k in tables]
+        if hit and name in expanded:
+            rec = dict(expanded[name])
+            rec["overridden"] = sorted(set(rec.get("overridden", ())) | set(hit))
+            expanded[name] = rec
 
 
 def _jsonable(v):
