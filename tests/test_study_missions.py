@@ -73,3 +73,39 @@ def test_combined_case_is_the_worst_over_its_missions():
                  "tms_mass_kg": 500.0}
     assert limit_flags(s) == {"lca_supply_temp.max": False, "lca_supply_temp.max@strike": False,
                               "lca_supply_temp.max@ground_hold": True}
+
+
+@pytest.mark.slow
+def test_a_design_must_pass_on_every_mission(tmp_path):
+    import ttt_cli
+    p = tmp_path / "m.toml"
+    p.write_text(textwrap.dedent("""
+        name = "both"
+        method = "grid"
+        workers = 2
+        missions = ["strike", "ground_hold"]
+        metrics = ["max:lca_supply_temp_degF", "max:lca_supply_temp_degF@ground_hold", "passed@strike",
+                   "fuel_burned_lb@ground_hold", "tms_mass_lb", "passed"]
+        [parameters]
+        "engine.flight_idle_speed" = { levels = [0.50, 0.58] }
+    """))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "ttt_cli.cli", "sweep", str(p), "--out", str(out)],
+                       capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stdout + r.stderr
+    cases = pd.read_csv(out / "cases.csv").set_index("engine.flight_idle_speed")
+    base = ttt_cli.load_params()
+    for idle in (0.50, 0.58):
+        flown = {m: ttt_cli.simulate(base.with_overrides({"engine.flight_idle_speed": idle,
+                                                          "environment.mission": m})) for m in ("strike", "ground_hold")}
+        peak = {m: max(x.extreme for x in f.limits if x.channel == "lca_supply_temp" and x.bound == "max")
+                for m, f in flown.items()}
+        row = cases.loc[idle]
+        assert row["max:lca_supply_temp_degF@ground_hold"] == pytest.approx(peak["ground_hold"], abs=1e-6)
+        assert row["max:lca_supply_temp_degF"] == pytest.approx(max(peak.values()), abs=1e-6)
+        assert row["passed@strike"] == float(flown["strike"].passed)
+        assert row["passed"] == float(all(f.passed for f in flown.values()))
+        assert row["pass:lca_supply_temp.max@ground_hold"] == bool(peak["ground_hold"] <= 65.0)
+        assert row["fuel_burned_lb@ground_hold"] == pytest.approx(flown["ground_hold"].total("fuel_burned_lb"))
+    # flight idle 0.58 rides the strike descents through; the hot-day ground hold still fails at idle
+    assert cases.loc[0.58, "passed@strike"] == 1.0 and cases.loc[0.58, "passed"] == 0.0

@@ -139,7 +139,15 @@ class _Context:
         return out
 
     def metric(self, name: str) -> MetricInfo:
+        base_name, at, mission = name.partition("@")
+        if at:          # one mission of a several-mission study: that mission's metric, labelled so
+            info = self.metric(base_name)
+            return replace(info, name=name, label=f"{info.label} on {mission}")
         kind, _, target = name.partition(":")
+        from ..framework.results import TOTALS, total_names
+        if not _ and kind in total_names():      # a mission total: tms_mass_lb, fuel_burned_kg
+            base, unit = kind.rsplit("_", 1)
+            return MetricInfo(name, TOTALS[base][2].split(" (")[0], unit)
         if kind == "passed":
             return MetricInfo(name, "passed (1 = every limit held)", "-")
         if kind in ("max", "min", "final", "mean"):
