@@ -624,7 +624,7 @@ def _(tmp):
 
 
 @case("wb-unknown-model", "hx.pao_air.model = 'acme.platefn' (not loaded)", 2,
-      "bad.xlsx", "HeatExchangers!B28", "unknown heat-exchanger model 'acme.platefn'", "ttt.counterflow",
+      "bad.xlsx", "HeatExchangers!B32", "unknown heat-exchanger model 'acme.platefn'", "ttt.counterflow",
       "no loaded plugin provides it", "--plugin FILE")
 def _(tmp):
     book(tmp, lambda wb: _set(wb, "hx.pao_air.model", "acme.platefn"))
