@@ -237,3 +237,39 @@ def test_sweep_reports_tms_mass_and_fuel_burned_per_case(tmp_path, short_workboo
     burned = df["max:fuel_mass_lb"] - df["final:fuel_mass_lb"]
     assert df["fuel_burned_lb"].to_numpy() == pytest.approx(burned.to_numpy(), rel=1e-7)
     assert (df["fuel_burned_lb"] > 0).all()
+
+
+@pytest.mark.slow
+def test_optimiser_minimises_the_tms_mass(tmp_path, short_workbook):
+    """`method = "optimize"` with objective tms_mass_lb through `ttt sweep`: every design's objective is
+    the roll-up of its own parameters, and the best feasible design is the lightest that passed."""
+    p = tmp_path / "opt.toml"
+    p.write_text(textwrap.dedent(f"""
+        name = "lightest"
+        params = "{short_workbook}"
+        method = "optimize"
+        workers = 2
+        metrics = ["tms_mass_lb", "fuel_burned_lb"]
+        [parameters]
+        "hx.pao_air.wall_mass" = {{ bounds = [100, 400] }}
+        "hx.loop_fan.length" = {{ bounds = [6, 24] }}
+        [optimize]
+        objective = "tms_mass_lb"
+        constraints = ["passed"]
+        population = 5
+        generations = 1
+        seed = 1
+    """))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "ttt_cli.cli", "sweep", str(p), "--out", str(out)],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stdout + r.stderr
+    hist = pd.read_csv(out / "history.csv")
+    base = ttt_cli.load_params(short_workbook)
+    want = [rollup(base.with_overrides({"hx.pao_air.wall_mass": w, "hx.loop_fan.length": n})).total_kg / LB_KG
+            for w, n in zip(hist["hx.pao_air.wall_mass"], hist["hx.loop_fan.length"])]
+    assert hist["objective"].to_numpy() == pytest.approx(want, rel=1e-7)
+    assert hist["tms_mass_lb"].to_numpy() == pytest.approx(want, rel=1e-7)
+    feasible = hist[hist["feasible"]]
+    best = json.loads((out / "best" / "run.json").read_text())
+    assert best["totals"]["tms_mass_kg"] / LB_KG == pytest.approx(feasible["objective"].min(), rel=1e-7)
