@@ -527,7 +527,7 @@ def _append(sheet: str, *rows):
 
 
 @case("wb-unknown-param", "an unknown row 'vehicle.wing_aera'", 2,
-      "bad.xlsx", "Vehicle!A8", "unknown parameter 'vehicle.wing_aera'", "did you mean 'vehicle.wing_area'")
+      "bad.xlsx", "Vehicle!A10", "unknown parameter 'vehicle.wing_aera'", "did you mean 'vehicle.wing_area'")
 def _(tmp):
     book(tmp, _append("Vehicle", ("vehicle.wing_aera", 2000, "ft^2")))
     return run_argv()
@@ -541,7 +541,7 @@ def _(tmp):
 
 
 @case("wb-35k-name", "a 35,000-character name cell", 2,
-      "bad.xlsx", "Vehicle!A8", "unknown parameter", "(35,000 characters)", check=_longest_line(600))
+      "bad.xlsx", "Vehicle!A10", "unknown parameter", "(35,000 characters)", check=_longest_line(600))
 def _(tmp):
     rewrite(tmp, sheet_part("Vehicle"), add_rows_xml(["x" * 35_000]))
     return run_argv()
@@ -553,7 +553,7 @@ def _(tmp):
     return run_argv()
 
 
-@case("wb-duplicate-row", "vehicle.cd0 twice", 2, "bad.xlsx", "Vehicle!A8", "'vehicle.cd0' appears twice",
+@case("wb-duplicate-row", "vehicle.cd0 twice", 2, "bad.xlsx", "Vehicle!A10", "'vehicle.cd0' appears twice",
       "Vehicle!A4")
 def _(tmp):
     book(tmp, _append("Vehicle", ("vehicle.cd0", 0.02, "-")))
@@ -764,6 +764,45 @@ def _(tmp):
         wb["Limits"]["B6"] = 90
     book(tmp, change)
     return run_argv()
+
+
+# ----------------------------------------------------------------------------- missions
+@case("wb-mission-unknown-name", "environment.mission 'moon' in the workbook", 2,
+      "bad.xlsx", "General!B", "environment.mission", "'moon'", "ground_hold, low_loiter, strike")
+def _(tmp):
+    book(tmp, lambda wb: _set(wb, "environment.mission", "moon"))
+    return run_argv()
+
+
+@case("cli-run-unknown-mission", "ttt run --mission ground_hodl", 2,
+      "--mission", "'ground_hodl'", "did you mean 'ground_hold'", "workbook, ground_hold, low_loiter, strike",
+      check=_no_file("out"))
+def _(tmp):
+    return ["run", "--mission", "ground_hodl", "--out", "out"]
+
+
+def _package_with_broken_mission(tmp: Path, name: str, change: Callable[[str], str]) -> None:
+    """A copy of the ttt_cli package in ``tmp`` (the process imports it from its working folder) whose
+    library mission ``name`` is edited by ``change``."""
+    src = Path(ttt_cli.__file__).parent
+    shutil.copytree(src, tmp / "ttt_cli", ignore=shutil.ignore_patterns("__pycache__", "*.xlsx"))
+    shutil.copyfile(src / "data" / "template.xlsx", tmp / "ttt_cli" / "data" / "template.xlsx")
+    f = tmp / "ttt_cli" / "data" / "missions" / f"{name}.toml"
+    f.write_text(change(f.read_text()))
+
+
+@case("mission-library-broken", "a library mission with a text Mach, a load without heats and an aircraft "
+      "parameter", 2, "low_loiter.toml", "waypoints[2].mach", "expected a number in -",
+      "heat_loads[1].heat_kW", "parameters.vehicle.cd0", "not the aircraft", check=_no_file("out"))
+def _(tmp):
+    def change(text):
+        text = text.replace('mach = 0.5, altitude_ft = 2000.0, note = "on station low"',
+                            'mach = "slow", altitude_ft = 2000.0, note = "on station low"')
+        text = text.replace("heat_kW = [30.0, 30.0, 42.0, 42.0, 30.0, 30.0]\n", "", 1)
+        return text.replace("[parameters]\n", '[parameters]\n"vehicle.cd0" = { value = 0.02, unit = "-", '
+                                               'source = "x" }\n', 1)
+    _package_with_broken_mission(tmp, "low_loiter", change)
+    return ["run", "--mission", "low_loiter", "--out", "out"]
 
 
 # ----------------------------------------------------------------------------- study files
@@ -998,6 +1037,49 @@ def _(tmp):
 @case("st-metrics-no-target", "metric 'max' without a target", 2, "s.toml", "metrics[0]", "needs a target")
 def _(tmp):
     return study(tmp, ONE_CASE.replace('["passed"]', '["max"]'))
+
+
+@case("st-pareto-all-bad", "a [pareto] table with an unknown metric kind, a metric in both lists, a number, "
+      "a misspelt key and passing_only = 'yes'", 2, "s.toml", "5 problems", "pareto.minimize[0]",
+      "unknown metric kind 'maximum'", "pareto.maximize[0]", "already listed in pareto.minimize[1]",
+      "pareto.maximize[1]", "is 7", "pareto.minimise", "did you mean 'minimize'", "pareto.passing_only",
+      "true or false")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["maximum:lca_supply_temp_degF", "max:lca_supply_temp_degF"]
+        maximize = ["max:lca_supply_temp_degF", 7]
+        minimise = []
+        passing_only = "yes"
+    """)
+
+
+@case("st-pareto-one-objective", "a [pareto] table with one objective", 2, "s.toml", "pareto",
+      "has 1 objective(s)", "at least two")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["max:lca_supply_temp_degF"]
+    """)
+
+
+@case("st-pareto-not-a-list", "pareto minimize = 'max:lca_supply_temp_degF' (text, not a list)", 2, "s.toml",
+      "pareto.minimize", "expected a list of metric names")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = "max:lca_supply_temp_degF"
+        maximize = ["margin:lca_supply_temp"]
+    """)
+
+
+@case("st-pareto-unknown-channel", "a Pareto objective on a channel that does not exist", 2, "s.toml",
+      "max:lca_supply_temp_degX", "unknown channel", "did you mean")
+def _(tmp):
+    return study(tmp, ONE_CASE + """
+        [pareto]
+        minimize = ["max:lca_supply_temp_degX", "final:fuel_tank_temp_degF"]
+    """)
 
 
 @case("st-timeout-0", "case_timeout = 0", 2, "s.toml", "case_timeout", "is 0", "seconds > 0")
