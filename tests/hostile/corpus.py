@@ -844,7 +844,8 @@ def _(tmp):
     return study(tmp, ONE_CASE.replace("[parameters]", "paramters = 1\n[parameters]"))
 
 
-@case("st-unknown-method", "method = 'montecarlo'", 2, "s.toml", "method", "'montecarlo'", "'grid', 'sobol' or 'morris'",
+@case("st-unknown-method", "method = 'montecarlo'", 2, "s.toml", "method", "'montecarlo'",
+      "'grid', 'sobol', 'morris' or 'optimize'",
       check=_not_in_output("not allowed with method 'montecarlo'"))   # levels judged by an unknown method
 def _(tmp):
     return study(tmp, 'method = "montecarlo"\n' + textwrap.dedent(ONE_CASE))
