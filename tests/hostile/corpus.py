@@ -624,7 +624,7 @@ def _(tmp):
 
 
 @case("wb-unknown-model", "hx.pao_air.model = 'acme.platefn' (not loaded)", 2,
-      "bad.xlsx", "HeatExchangers!B28", "unknown heat-exchanger model 'acme.platefn'", "ttt.counterflow",
+      "bad.xlsx", "HeatExchangers!B32", "unknown heat-exchanger model 'acme.platefn'", "ttt.counterflow",
       "no loaded plugin provides it", "--plugin FILE")
 def _(tmp):
     book(tmp, lambda wb: _set(wb, "hx.pao_air.model", "acme.platefn"))
@@ -844,7 +844,8 @@ def _(tmp):
     return study(tmp, ONE_CASE.replace("[parameters]", "paramters = 1\n[parameters]"))
 
 
-@case("st-unknown-method", "method = 'montecarlo'", 2, "s.toml", "method", "'montecarlo'", "'grid', 'sobol' or 'morris'",
+@case("st-unknown-method", "method = 'montecarlo'", 2, "s.toml", "method", "'montecarlo'",
+      "'grid', 'sobol', 'morris' or 'optimize'",
       check=_not_in_output("not allowed with method 'montecarlo'"))   # levels judged by an unknown method
 def _(tmp):
     return study(tmp, 'method = "montecarlo"\n' + textwrap.dedent(ONE_CASE))
