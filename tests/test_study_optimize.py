@@ -288,3 +288,37 @@ def test_optimisation_end_to_end_interrupted_resumed_rereported(tmp_path, short_
     p.write_text(p.read_text().replace("seed = 7", "seed = 8"))
     r3 = subprocess.run(cli, capture_output=True, text=True, timeout=900)
     assert r3.returncode == 2 and "changed since the" in r3.stderr and "Traceback" not in r3.stderr
+
+
+
+@pytest.mark.slow
+def test_ride_through_optimum_passes_and_beats_a_random_sample(tmp_path):
+    # the shipped ride-through problem on a smaller budget (8 designs x 7 generations = 56 missions of
+    # the full strike mission): the best design passes every limit with its LCA margin, and it is no
+    # worse than the best feasible point of as many designs drawn uniformly over the same bounds
+    import tomllib
+    from pathlib import Path
+    import ttt_cli
+    from ttt_cli.study.metrics import case_summary, compute_metrics
+    from ttt_cli.study.optimize import objective_value, violations
+    shipped = tomllib.loads((Path(__file__).parents[1] / "studies" / "ride_through.toml").read_text())
+    shipped["optimize"].update(population=8, generations=6)
+    shipped.pop("pareto", None)
+    study = parse_study(shipped)
+    out = run_study(study, tmp_path / "out", workers=2)
+    assert out.failed == 0
+    best = out.optimization.best()
+    assert best.feasible and best.violation.sum() == 0
+    n = len(out.optimization.evaluations)
+    base = ttt_cli.load_params()
+    rng = np.random.default_rng(1)
+    random_best = math.inf
+    for _ in range(n):
+        design = {p.name: float(rng.uniform(*p.bounds)) for p in study.parameters}
+        summary = case_summary(ttt_cli.simulate(base.with_overrides(design)))
+        rec = {"status": "ok", "summary": summary, "metrics": compute_metrics(summary, study.metrics)}
+        if not np.any(violations(rec, study) > 0):
+            random_best = min(random_best, objective_value(rec["metrics"], study))
+    assert best.objective <= random_best, (best.objective, random_best)
+    flown = ttt_cli.simulate(base.with_overrides(best.overrides))
+    assert flown.passed and min(r.margin for r in flown.limits if r.channel == "lca_supply_temp") >= 1.0

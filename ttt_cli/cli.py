@@ -270,14 +270,15 @@ def init(directory, force, models, plugins):
 @handle_input_errors
 def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_failed, fail_fast, max_cases, dry_run,
           plugins):
-    """Run a grid, Sobol or Morris study; finished cases are stored as they finish, so a rerun resumes.
+    """Run a grid, Sobol, Morris or optimisation study; finished cases are stored as they finish, so a
+    rerun resumes (an optimisation replays from its seed).
 
     A study file is TOML data (paths relative to it; nothing in it runs):
 
     \b
       name = "hx_mass"
       params = "../params/template.xlsx"   # optional: default the bundled aircraft
-      method = "grid"                       # or "sobol", or "morris" (screening)
+      method = "grid"                       # or "sobol", "morris" (screening), "optimize"
       workers = 2
       case_timeout = 600                    # s of wall time per case
       plugins = ["acme"]                    # plugins it needs: checked, never loaded
@@ -294,6 +295,12 @@ def sweep(study_file, out_dir, workers, backend, scheduler, restart, retry_faile
       [morris]                              # trajectories x (parameters + 1) cases
       trajectories = 10
       levels = 4                            # even
+      seed = 1
+      [optimize]                            # method = "optimize": differential evolution
+      objective = "tms_mass_lb"             # or { "tms_mass_lb" = 1, "fuel_burned_lb" = 1 }
+      constraints = ["passed", "margin:lca_supply_temp >= 1"]
+      population = 16                       # at most population x (generations + 1) missions
+      generations = 15
       seed = 1
       [pareto]                              # any method: pareto.csv, a Pareto sheet, pareto.png
       minimize = ["max:lca_supply_temp_degF", "final:fuel_tank_temp_degF"]

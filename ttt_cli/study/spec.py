@@ -3,8 +3,9 @@
 ```toml
 name = "hx_mass"
 params = "../params/template.xlsx"     # relative to this file; optional: default is the bundled aircraft
-method = "grid"                         # or "sobol", or "morris" (elementary-effects screening)
+method = "grid"                         # or "sobol", "morris" (elementary-effects screening), "optimize"
 workers = 2
+missions = ["strike", "ground_hold"]    # optional: every case flies each; metrics name one with @mission
 plugins = ["acme"]                      # plugins the study needs (loaded by the user, never by the file)
 case_timeout = 120                      # s of wall time per case (default 600)
 metrics = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp", "margin:lca_supply_temp", "passed"]
@@ -13,6 +14,8 @@ metrics = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp", "margin:l
 "hx.pao_air.wall_mass" = { levels = [100, 200, 400] }
 "hx.loop_fan.frontal_area" = { start = 3, stop = 6, count = 3 }
 # sobol, morris:  "ipp.valve_area" = { bounds = [2.5, 5.0] }
+# grid, optimize: "environment.mission" = { choices = ["strike", "low_loiter"] }   (names: models, fluids, missions)
+# optimize:       "hx.pao_air.n_nodes" = { bounds = [2, 8], integer = true }
 
 [sobol]
 n = 64              # base sample size, a power of two
@@ -24,6 +27,14 @@ trajectories = 10
 levels = 4          # p: each parameter takes p equally spaced values over its bounds (even)
 seed = 1
 # optimal_trajectories = 10   # then draw `trajectories` candidates (e.g. 100) and keep the 10 most spread
+
+[optimize]          # differential evolution: population x (generations + 1) missions at most
+objective = { "tms_mass_lb" = 1.0, "fuel_burned_lb" = 1.0 }   # a metric, or metrics and weights
+sense = "minimize"
+constraints = ["passed", "margin:lca_supply_temp >= 1"]       # default ["passed"]: every limit holds
+population = 16
+generations = 15
+seed = 1
 
 [pareto]            # any method: the non-dominated cases (pareto.csv, a Pareto sheet, pareto.png)
 minimize = ["max:lca_supply_temp_degF", "time_outside:lca_supply_temp"]   # metric syntax as in `metrics`;
