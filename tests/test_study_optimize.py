@@ -322,3 +322,23 @@ def test_ride_through_optimum_passes_and_beats_a_random_sample(tmp_path):
     assert best.objective <= random_best, (best.objective, random_best)
     flown = ttt_cli.simulate(base.with_overrides(best.overrides))
     assert flown.passed and min(r.margin for r in flown.limits if r.channel == "lca_supply_temp") >= 1.0
+
+
+@pytest.mark.slow
+def test_optimisation_on_dask_flies_the_same_designs(tmp_path, short_workbook):
+    # the optimiser's generations fed to a Dask cluster (127.0.0.1) ask for and find exactly what the
+    # local workers do: the path depends on the seed and the stored values only
+    distributed = pytest.importorskip("distributed")
+    study = parse_study({"name": "od", "params": str(short_workbook), "method": "optimize", "workers": 2,
+                         "metrics": ["final:fuel_tank_temp_degF"],
+                         "parameters": {"fuel.initial_mass": {"bounds": [50000, 90000]}},
+                         "optimize": {"objective": "final:fuel_tank_temp_degF", "population": 5, "generations": 1,
+                                      "seed": 2}})
+    local = run_study(study, tmp_path / "local", workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1", processes=True,
+                                  dashboard_address=None) as cluster:
+        dask = run_study(study, tmp_path / "dask", backend="dask", scheduler=cluster.scheduler_address)
+    a, b = local.optimization, dask.optimization
+    assert [e.overrides for e in a.evaluations] == [e.overrides for e in b.evaluations]
+    assert [e.objective for e in a.evaluations] == [e.objective for e in b.evaluations]
+    assert a.best().case_id == b.best().case_id and len(a.evaluations) == 10
