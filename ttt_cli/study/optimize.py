@@ -127,6 +127,13 @@ class Evaluation:
         return self.status == "ok" and not np.any(self.violation > 0) and math.isfinite(self.objective)
 
 
+def evaluation(record: dict, generation: int, study: Study) -> Evaluation:
+    """The evaluation of a case record carrying its metrics (see :func:`with_metrics`)."""
+    obj = objective_value(record["metrics"], study) if record.get("metrics") else float("nan")
+    return Evaluation(record["case_id"], generation, record["overrides"], obj, violations(record, study),
+                      record["status"])
+
+
 @dataclass
 class OptimizationOutcome:
     evaluations: list[Evaluation] = field(default_factory=list)
@@ -204,9 +211,7 @@ def run_optimizer(study: Study, evaluate: Callable[[list[dict]], list[dict]], va
             for k, rec in zip(new, records):
                 # scipy's callback ends each generation after the initial population (generation 0)
                 gen0 = any(_same_design(rec["overrides"], d) for d in initial)
-                e = Evaluation(rec["case_id"], 0 if gen0 else state["generations"] + 1, rec["overrides"],
-                               objective_value(rec["metrics"], study) if rec.get("metrics") else float("nan"),
-                               violations(rec, study), rec["status"])
+                e = evaluation(rec, 0 if gen0 else state["generations"] + 1, study)
                 memo[k] = e
                 outcome.evaluations.append(e)
         return [memo[k] for k in keys]
@@ -257,13 +262,12 @@ def history_frame(study: Study, records: list[dict], run: dict | None):
     for r in sorted(records, key=lambda r: r["case_id"]):
         if str(r["case_id"]) not in generation_of:
             continue                      # a case of an abandoned path (see --retry-failed)
-        obj = objective_value(r["metrics"], study) if r.get("metrics") else float("nan")
-        v = violations(r, study)
-        feasible = r["status"] == "ok" and not np.any(v > 0) and math.isfinite(obj)
-        if feasible:
-            best = min(best, obj)
-        row = {"case_id": r["case_id"], "generation": generation_of[str(r["case_id"])], "status": r["status"],
-               "objective": reported_objective(obj, study), "violation": float(np.sum(v)), "feasible": feasible,
+        e = evaluation(r, generation_of[str(r["case_id"])], study)
+        if e.feasible:
+            best = min(best, e.objective)
+        row = {"case_id": e.case_id, "generation": e.generation, "status": e.status,
+               "objective": reported_objective(e.objective, study), "violation": float(np.sum(e.violation)),
+               "feasible": e.feasible,
                "best_so_far": reported_objective(best, study) if math.isfinite(best) else float("nan")}
         row.update({n: r["overrides"].get(n) for n in names})
         row.update(r.get("metrics") or {})

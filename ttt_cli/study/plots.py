@@ -854,7 +854,7 @@ def _objective_label(study: Study, ctx: _Context) -> str:
     opt = study.optimize
     if len(opt.objective) == 1 and opt.objective[0][1] == 1.0:
         return ctx.metric(opt.objective[0][0]).axis_label
-    return "objective: " + " + ".join(f"{w:g} x {m}" for m, w in opt.objective)
+    return "objective: " + opt.objective_sum
 
 
 def _generation_lines(ax, history: pd.DataFrame) -> None:
@@ -910,7 +910,7 @@ def plot_convergence(study: Study, ctx: _Context, history: pd.DataFrame, path: P
     for ax in (top, bottom):
         ax.set_xlim(0, len(history) + 1)
     cons = "; ".join(c.text for c in study.optimize.constraints) or "none"
-    fig.suptitle(f"{study.name}: {study.optimize.sense} {study.optimize.objective_text.split(' ', 1)[1]} — "
+    fig.suptitle(f"{study.name}: {study.optimize.objective_text} — "
                  f"constraints: {cons}", fontsize=11, fontweight="bold")
     return _save(fig, path)
 
@@ -925,7 +925,7 @@ def _axis_values(study: Study, frame: pd.DataFrame, name: str):
     return pd.to_numeric(frame[name], errors="coerce").to_numpy(float), None, None
 
 
-def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, path: Path) -> Path:
+def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, best_id: int | None, path: Path) -> Path:
     """The designs flown in the plane of each pair of design variables: infeasible ones as grey
     crosses, feasible ones coloured by objective, the best as a star; one variable: objective vs it."""
     names = [p.name for p in study.parameters][:MAP_VARIABLES]
@@ -937,13 +937,6 @@ def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, path: Pa
     ok_obj = obj[feas & np.isfinite(obj)]
     norm = Normalize(float(ok_obj.min()), float(ok_obj.max()) if np.ptp(ok_obj) > 0 else float(ok_obj.min()) + 1) \
         if ok_obj.size else None
-    best_id = None
-    if feas.any():
-        best_id = int(history.loc[feas].sort_values(["objective", "case_id"],
-                                                    ascending=[study.optimize.sense == "minimize", True])
-                      .iloc[0]["case_id"])
-    elif len(history):
-        best_id = int(history.sort_values(["violation", "case_id"]).iloc[0]["case_id"])
     is_best = (history["case_id"] == best_id).to_numpy() if best_id is not None else np.zeros(len(history), bool)
     sc = None
     for k, (a, b) in enumerate(pairs):
@@ -986,7 +979,7 @@ def plot_design_map(study: Study, ctx: _Context, history: pd.DataFrame, path: Pa
 
 def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | None, out_dir,
                 processes: int = 2, morris_df: pd.DataFrame | None = None,
-                history_df: pd.DataFrame | None = None,
+                history_df: pd.DataFrame | None = None, best_case_id: int | None = None,
                 pareto: dict | None = None) -> list[Path]:
     """Every study figure into ``out_dir``, drawn by ``processes`` processes (see
     :func:`~ttt_cli.report.figure_workers.draw_forked`); returns the paths written (none for an empty
@@ -1010,7 +1003,7 @@ def study_plots(study: Study, cases_df: pd.DataFrame, sobol_df: pd.DataFrame | N
                             out_dir / f"metric_vs_param_{safe_name(m)}.png"))
     if study.method == "optimize" and history_df is not None and len(history_df):
         jobs.append(partial(plot_convergence, study, ctx, history_df, out_dir / "convergence.png"))
-        jobs.append(partial(plot_design_map, study, ctx, history_df, out_dir / "design_map.png"))
+        jobs.append(partial(plot_design_map, study, ctx, history_df, best_case_id, out_dir / "design_map.png"))
     if study.method == "grid" and len(study.parameters) == 2:
         jobs.append(partial(plot_passfail_map, study, ctx, cases_df, out_dir / "passfail_map.png"))
         for m in metrics:

@@ -97,7 +97,7 @@ def write_study_outputs(study: Study, out_dir: Path) -> tuple[list[Path], list[s
     try:
         from . import plots
         files += plots.study_plots(study, cases, sobol, out_dir, morris_df=morris, history_df=history,
-                                   pareto=pareto)
+                                   best_case_id=run.get("best_case_id"), pareto=pareto)
     except ImportError:
         pass
     return files, notes
@@ -131,8 +131,8 @@ def write_best_design(study: Study, out_dir: Path, plugins: tuple[str, ...] = ()
     out_dir = Path(out_dir)
     store = CaseStore(out_dir / "cases.sqlite", create=False)
     try:
-        run = store.get_setting("optimizer") or {}
-        best = next((r for r in store.records() if r["case_id"] == run.get("best_case_id")), None)
+        from .optimize import best_record
+        best = best_record(study, store.records(), store.get_setting("optimizer"))
     finally:
         store.close()
     if best is None or best["status"] != "ok":

@@ -347,26 +347,15 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
         for i, k, ov in todo:
             yield (i, (base, i, k, ov, study.case_timeout_s, study.missions))
 
-    failed = _failed_record
     done = False
     try:
-        if backend == "dask":
-            results = _dask_results(jobs(), scheduler, n_workers, study.case_timeout_s, failed)
-        else:
-            from .pool import run_pool
-            results = run_pool(jobs(), n_workers, init=warm_worker, init_args=(plugins,),
-                               task=_pool_task, failed=failed, timeout_s=study.case_timeout_s)
+        results = _case_results(jobs(), backend, scheduler, n_workers, plugins, study.case_timeout_s)
         try:
             _drain(results, state, fail_fast, progress)
         finally:
             results.close()          # stops the workers, also on Ctrl-C or an error
         outcome, store = state["outcome"], state["store"]
-        outcome.wall_s = time.perf_counter() - wall0
-        records = store.records()
-        outcome.failures = [r for r in records if r["status"] == "failed"]
-        outcome.failed = len(outcome.failures)
-        outcome.warned = [r for r in records if r.get("warnings")]
-        outcome.lock = lock if keep_lock else None
+        _finish(outcome, store.records(), lock if keep_lock else None, wall0)
         done = True
         return outcome
     finally:
@@ -374,6 +363,24 @@ def run_study(study: Study, out_dir: Path, *, plugins: tuple[str, ...] = (), wor
             state["store"].close()
         if state.get("locked") and not (keep_lock and done):
             lock.release()
+
+
+def _case_results(jobs, backend: str, scheduler, n_workers: int, plugins, timeout_s):
+    """The finished cases of ``jobs``, as they come: from a Dask cluster or our local workers."""
+    if backend == "dask":
+        return _dask_results(jobs, scheduler, n_workers, timeout_s, _failed_record)
+    from .pool import run_pool
+    return run_pool(jobs, n_workers, init=warm_worker, init_args=(plugins,), task=_pool_task,
+                    failed=_failed_record, timeout_s=timeout_s)
+
+
+def _finish(outcome: SweepOutcome, records: list[dict], lock, wall0: float) -> None:
+    """The outcome's wall time, failed and warned cases (of ``records``, the study's) and held lock."""
+    outcome.wall_s = time.perf_counter() - wall0
+    outcome.failures = [r for r in records if r["status"] == "failed"]
+    outcome.failed = len(outcome.failures)
+    outcome.warned = [r for r in records if r.get("warnings")]
+    outcome.lock = lock
 
 
 def _failed_record(job, reason) -> dict:
@@ -388,7 +395,7 @@ def _run_optimization(study: Study, out_dir: Path, lock: StudyLock, plugins, n_w
     """An optimisation: the optimiser asks for a generation of designs at a time; each is a case, looked
     up in the store (a resumed or re-reported run) or flown by the workers and stored as it finishes."""
     from .optimize import Stop, run_optimizer, variables
-    from .pool import JobFeed, run_pool
+    from .pool import JobFeed
     base = prepare(study, plugins)                 # InputError here: no folder, nothing stored
     lock.acquire()
     feed = JobFeed()
@@ -429,11 +436,7 @@ def _run_optimization(study: Study, out_dir: Path, lock: StudyLock, plugins, n_w
                 feed.put((i, (base, i, k, ov, study.case_timeout_s, study.missions)))
                 waiting[i] = j
             if waiting and results is None:
-                if backend == "dask":
-                    results = _dask_results(feed, scheduler, n_workers, study.case_timeout_s, _failed_record)
-                else:
-                    results = run_pool(feed, n_workers, init=warm_worker, init_args=(plugins,), task=_pool_task,
-                                       failed=_failed_record, timeout_s=study.case_timeout_s)
+                results = _case_results(feed, backend, scheduler, n_workers, plugins, study.case_timeout_s)
             while waiting:
                 rec = next(results)
                 store.put(rec)
@@ -457,13 +460,8 @@ def _run_optimization(study: Study, out_dir: Path, lock: StudyLock, plugins, n_w
         outcome.total = counter[0]
         outcome.skipped = reused[0]
         outcome.resumed = reused[0] > 0
-        outcome.wall_s = time.perf_counter() - wall0
         ids = {e.case_id for e in opt_outcome.evaluations}
-        records = [r for r in store.records() if r["case_id"] in ids]
-        outcome.failures = [r for r in records if r["status"] == "failed"]
-        outcome.failed = len(outcome.failures)
-        outcome.warned = [r for r in records if r.get("warnings")]
-        outcome.lock = lock if keep_lock else None
+        _finish(outcome, [r for r in store.records() if r["case_id"] in ids], lock if keep_lock else None, wall0)
         done = True
         return outcome
     finally:

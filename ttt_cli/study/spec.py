@@ -193,9 +193,13 @@ class OptimizeSettings:
         return self.population * (self.generations + 1)
 
     @property
+    def objective_sum(self) -> str:
+        """The weighted sum as text: ``tms_mass_lb + 0.5 x fuel_burned_lb``."""
+        return " + ".join(m if w == 1.0 else f"{w:g} x {m}" for m, w in self.objective)
+
+    @property
     def objective_text(self) -> str:
-        terms = [m if w == 1.0 else f"{w:g} x {m}" for m, w in self.objective]
-        return f"{self.sense} " + " + ".join(terms)
+        return f"{self.sense} {self.objective_sum}"
 
     def as_dict(self) -> dict:
         return {"objective": [[m, w] for m, w in self.objective], "sense": self.sense,
@@ -317,15 +321,10 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
     metrics = _metrics(doc.get("metrics", ["passed"]), bad)
     pareto, metrics = _pareto(doc.get("pareto"), metrics, bad)
     ranges = _parameters(doc.get("parameters"), method, bad)
-    sob = doc.get("sobol", {})
+    sob = _method_table(doc.get("sobol", {}), "sobol", SOBOL_KEYS, method, "n, second_order, seed", bad)
     n, second, seed = 0, False, 0
-    if not isinstance(sob, dict):
-        bad("sobol", "expected a table with n, second_order, seed")
-        sob = {}
-    for k in sob:
-        if k not in SOBOL_KEYS:
-            bad(f"sobol.{k}", f"unknown key{suggest(k, SOBOL_KEYS)}; allowed: {', '.join(sorted(SOBOL_KEYS))}")
     if method == "sobol":
+        sob = sob or {}
         n = sob.get("n")
         if not isinstance(n, int) or isinstance(n, bool) or n < 2 or n & (n - 1):
             bad("sobol.n", f"is {n!r}; Sobol' sampling needs a power of two >= 2 (e.g. 64, 128, 256)")
@@ -338,8 +337,6 @@ def read_study(doc: dict, f: str = "<study>", base_dir: Path | None = None) -> t
         if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
             bad("sobol.seed", "expected a whole number >= 0")
             seed = 0
-    elif sob:
-        bad("sobol", "only applies with method = 'sobol'")
     r, levels, optimal, mseed = _morris(doc.get("morris", {}), method, bad)
     if method == "morris":
         seed = mseed
@@ -391,17 +388,27 @@ def _whole(v) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
 
+def _method_table(raw, table: str, keys: set[str], method: str, what: str, bad) -> dict | None:
+    """A method's own table (``[sobol]``, ``[morris]``, ``[optimize]``), its keys checked: the table,
+    or None when it is not a table or the study uses another method (a table given then is a problem)."""
+    if not isinstance(raw, dict):
+        bad(table, f"expected a table with {what}")
+        return None
+    for k in raw:
+        if k not in keys:
+            bad(f"{table}.{k}", f"unknown key{suggest(k, keys)}; allowed: {', '.join(sorted(keys))}")
+    if method != table:
+        if raw:
+            bad(table, f"only applies with method = '{table}'")
+        return None
+    return raw
+
+
 def _morris(mor, method, bad) -> tuple[int, int, int, int]:
     """The ``[morris]`` table: (trajectories, levels, optimal trajectories or 0, seed)."""
-    if not isinstance(mor, dict):
-        bad("morris", "expected a table with trajectories, levels, seed (and optionally optimal_trajectories)")
-        return 0, 0, 0, 0
-    for k in mor:
-        if k not in MORRIS_KEYS:
-            bad(f"morris.{k}", f"unknown key{suggest(k, MORRIS_KEYS)}; allowed: {', '.join(sorted(MORRIS_KEYS))}")
-    if method != "morris":
-        if mor:
-            bad("morris", "only applies with method = 'morris'")
+    mor = _method_table(mor, "morris", MORRIS_KEYS, method,
+                        "trajectories, levels, seed (and optionally optimal_trajectories)", bad)
+    if mor is None:
         return 0, 0, 0, 0
     r = mor.get("trajectories", MORRIS_DEFAULT_TRAJECTORIES)
     if not _whole(r) or r < 2:
@@ -494,15 +501,9 @@ def _metrics(raw, bad, key: str = "metrics") -> tuple[Metric, ...]:
 def _optimize(opt, method, bad) -> OptimizeSettings | None:
     """The ``[optimize]`` table (method "optimize" only): objective, sense, constraints and the
     differential-evolution budget."""
-    if not isinstance(opt, dict):
-        bad("optimize", "expected a table with objective, sense, constraints, population, generations, seed")
-        return None
-    for k in opt:
-        if k not in OPTIMIZE_KEYS:
-            bad(f"optimize.{k}", f"unknown key{suggest(k, OPTIMIZE_KEYS)}; allowed: {', '.join(sorted(OPTIMIZE_KEYS))}")
-    if method != "optimize":
-        if opt:
-            bad("optimize", "only applies with method = 'optimize'")
+    opt = _method_table(opt, "optimize", OPTIMIZE_KEYS, method,
+                        "objective, sense, constraints, population, generations, seed", bad)
+    if opt is None:
         return None
     raw = opt.get("objective")
     objective: list[tuple[str, float]] = []
